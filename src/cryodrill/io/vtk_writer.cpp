@@ -1,0 +1,173 @@
+// VTK XML writers. Both files are formatted in memory, written to a temporary
+// file beside the target and renamed over it, so that ParaView (or a crash)
+// never sees half a file. Doubles are written in their shortest exact form.
+#include "cryodrill/io/vtk_writer.hpp"
+
+#include <fstream>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "cryodrill/particles/particle_store.hpp"
+#include "cryodrill/scenario/settings.hpp"
+
+namespace cryodrill {
+
+namespace {
+
+using Buffer = fmt::memory_buffer;
+
+void write_atomically(const std::filesystem::path& path, std::string_view contents) {
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw std::runtime_error(fmt::format("{}: cannot open for writing", temporary.string()));
+    }
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
+      throw std::runtime_error(fmt::format("{}: write failed", temporary.string()));
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    throw std::runtime_error(fmt::format("{}: cannot replace: {}", path.string(), error.message()));
+  }
+}
+
+// Escapes the characters that may not appear raw in an XML attribute.
+std::string xml_attribute(std::string_view text) {
+  std::string escaped;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        escaped += "&amp;";
+        break;
+      case '<':
+        escaped += "&lt;";
+        break;
+      case '>':
+        escaped += "&gt;";
+        break;
+      case '"':
+        escaped += "&quot;";
+        break;
+      case '\'':
+        escaped += "&apos;";
+        break;
+      default:
+        escaped += c;
+    }
+  }
+  return escaped;
+}
+
+// One ASCII DataArray: `values(i, out)` appends the components of entry i.
+template <class Values>
+void data_array(Buffer& out, std::string_view type, std::string_view name, int components,
+                std::size_t count, Values values) {
+  fmt::format_to(std::back_inserter(out), "        <DataArray type=\"{}\"", type);
+  if (!name.empty()) {
+    fmt::format_to(std::back_inserter(out), " Name=\"{}\"", name);
+  }
+  if (components > 1) {
+    fmt::format_to(std::back_inserter(out), " NumberOfComponents=\"{}\"", components);
+  }
+  fmt::format_to(std::back_inserter(out), " format=\"ascii\">\n");
+  for (std::size_t i = 0; i < count; ++i) {
+    fmt::format_to(std::back_inserter(out), "          ");
+    values(i, out);
+    out.push_back('\n');
+  }
+  fmt::format_to(std::back_inserter(out), "        </DataArray>\n");
+}
+
+void append_vec3(Buffer& out, const Vec3& v) {
+  fmt::format_to(std::back_inserter(out), "{} {} {}", v.x, v.y, v.z);
+}
+
+}  // namespace
+
+void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles) {
+  const std::size_t n = particles.size();
+  Buffer out;
+
+  // Header: one piece with a vertex cell per particle.
+  fmt::format_to(std::back_inserter(out),
+                 "<?xml version=\"1.0\"?>\n"
+                 "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                 "  <UnstructuredGrid>\n"
+                 "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
+                 n, n);
+
+  // Per particle data; temperatures converted from K to degrees C.
+  fmt::format_to(std::back_inserter(out),
+                 "      <PointData Scalars=\"temperature_c\" Vectors=\"velocity_m_s\">\n");
+  data_array(out, "Float64", "temperature_c", 1, n, [&](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{}", particles.temperature[i] - kCelsiusToKelvin);
+  });
+  data_array(out, "Float64", "radius_m", 1, n, [&](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{}", particles.radius[i]);
+  });
+  data_array(out, "Float64", "velocity_m_s", 3, n,
+             [&](std::size_t i, Buffer& b) { append_vec3(b, particles.velocity[i]); });
+  data_array(out, "Int32", "material", 1, n, [&](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{}", particles.material[i]);
+  });
+  data_array(out, "Int32", "id", 1, n, [&](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{}", static_cast<std::int32_t>(particles.id[i]));
+  });
+  fmt::format_to(std::back_inserter(out), "      </PointData>\n");
+
+  // Geometry: the particle centres.
+  fmt::format_to(std::back_inserter(out), "      <Points>\n");
+  data_array(out, "Float64", "Points", 3, n,
+             [&](std::size_t i, Buffer& b) { append_vec3(b, particles.position[i]); });
+  fmt::format_to(std::back_inserter(out), "      </Points>\n");
+
+  // Topology: cell i is the single vertex i (VTK_VERTEX = 1).
+  fmt::format_to(std::back_inserter(out), "      <Cells>\n");
+  data_array(out, "Int64", "connectivity", 1, n,
+             [](std::size_t i, Buffer& b) { fmt::format_to(std::back_inserter(b), "{}", i); });
+  data_array(out, "Int64", "offsets", 1, n,
+             [](std::size_t i, Buffer& b) { fmt::format_to(std::back_inserter(b), "{}", i + 1); });
+  data_array(out, "UInt8", "types", 1, n, [](std::size_t, Buffer& b) { b.push_back('1'); });
+  fmt::format_to(std::back_inserter(out),
+                 "      </Cells>\n"
+                 "    </Piece>\n"
+                 "  </UnstructuredGrid>\n"
+                 "</VTKFile>\n");
+
+  write_atomically(path, std::string_view(out.data(), out.size()));
+}
+
+void PvdSeries::add(double time_s, const std::string& file) {
+  entries_.emplace_back(time_s, file);
+
+  // Rewrite the whole collection, so the file on disk is always complete.
+  Buffer out;
+  fmt::format_to(std::back_inserter(out),
+                 "<?xml version=\"1.0\"?>\n"
+                 "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                 "  <Collection>\n");
+  for (const auto& [time, name] : entries_) {
+    fmt::format_to(std::back_inserter(out),
+                   "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
+                   xml_attribute(name));
+  }
+  fmt::format_to(std::back_inserter(out),
+                 "  </Collection>\n"
+                 "</VTKFile>\n");
+  write_atomically(path_, std::string_view(out.data(), out.size()));
+}
+
+}  // namespace cryodrill

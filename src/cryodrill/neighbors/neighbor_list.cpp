@@ -1,0 +1,255 @@
+#include "cryodrill/neighbors/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "cryodrill/parallel.hpp"
+#include "cryodrill/particles/particle_store.hpp"
+
+namespace cryodrill {
+
+namespace {
+
+double coordinate(const Vec3& v, int axis) {
+  return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+}
+
+// A uniform cell grid over the particles of one size level.
+struct LevelGrid {
+  double max_radius = 0.0;
+  double cell = 0.0;
+  Vec3 origin;
+  int dims[3] = {1, 1, 1};
+  std::vector<std::uint32_t> cell_start;  // cells+1
+  std::vector<std::uint32_t> members;     // particle indices, ascending within a cell
+
+  int cell_coordinate(double x, double origin_x, int axis) const {
+    int c = static_cast<int>(std::floor((x - origin_x) / cell));
+    return std::clamp(c, 0, dims[axis] - 1);
+  }
+};
+
+// Groups particles into size levels whose radii lie within a factor 2, and
+// builds one grid per level with cells of 2 r_max + skin (grown when the
+// particles' bounding box would need more cells than a few per particle).
+std::vector<LevelGrid> build_level_grids(const ParticleStore& particles, double skin) {
+  const std::size_t n = particles.size();
+  std::vector<double> sorted_radii(particles.radius);
+  std::sort(sorted_radii.begin(), sorted_radii.end());
+  std::vector<double> level_max;  // the largest radius of each level
+  for (std::size_t k = 0; k < n;) {
+    double level_min = sorted_radii[k];
+    while (k < n && sorted_radii[k] <= 2.0 * level_min)
+      ++k;
+    level_max.push_back(sorted_radii[k - 1]);
+  }
+  auto level_of = [&](double r) {
+    return static_cast<int>(std::lower_bound(level_max.begin(), level_max.end(), r) -
+                            level_max.begin());
+  };
+
+  std::vector<LevelGrid> grids(level_max.size());
+  std::vector<std::vector<std::uint32_t>> level_members(level_max.size());
+  for (std::uint32_t i = 0; i < n; ++i)
+    level_members[level_of(particles.radius[i])].push_back(i);
+
+  for (std::size_t l = 0; l < grids.size(); ++l) {
+    LevelGrid& g = grids[l];
+    const auto& members = level_members[l];
+    g.max_radius = level_max[l];
+    g.cell = 2.0 * g.max_radius + skin;
+    Vec3 lo = particles.position[members.front()], hi = lo;
+    for (std::uint32_t i : members) {
+      const Vec3& p = particles.position[i];
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    // Keep the cell count within a small multiple of the particle count, so a
+    // few stray particles far away cannot blow up the grid.
+    const double max_cells = 8.0 * static_cast<double>(members.size()) + 64.0;
+    for (;;) {
+      double cells = 1.0;
+      for (int a = 0; a < 3; ++a) {
+        g.dims[a] =
+            static_cast<int>(std::floor((coordinate(hi, a) - coordinate(lo, a)) / g.cell)) + 1;
+        cells *= g.dims[a];
+      }
+      if (cells <= max_cells)
+        break;
+      g.cell *= 1.5;
+    }
+    g.origin = lo;
+    const std::size_t cell_count = static_cast<std::size_t>(g.dims[0]) * g.dims[1] * g.dims[2];
+    std::vector<std::uint32_t> cell_of(members.size());
+    g.cell_start.assign(cell_count + 1, 0);
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      const Vec3& p = particles.position[members[k]];
+      const std::size_t c =
+          (static_cast<std::size_t>(g.cell_coordinate(p.z, g.origin.z, 2)) * g.dims[1] +
+           g.cell_coordinate(p.y, g.origin.y, 1)) *
+              g.dims[0] +
+          g.cell_coordinate(p.x, g.origin.x, 0);
+      cell_of[k] = static_cast<std::uint32_t>(c);
+      ++g.cell_start[c + 1];
+    }
+    std::partial_sum(g.cell_start.begin(), g.cell_start.end(), g.cell_start.begin());
+    g.members.resize(members.size());
+    std::vector<std::uint32_t> fill(g.cell_start.begin(), g.cell_start.end() - 1);
+    for (std::size_t k = 0; k < members.size(); ++k)
+      g.members[fill[cell_of[k]]++] = members[k];
+  }
+  return grids;
+}
+
+}  // namespace
+
+bool NeighborList::needs_rebuild(const ParticleStore& particles) const {
+  const std::size_t n = particles.size();
+  if (position_at_build_.size() != n)
+    return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  bool moved = false;
+#pragma omp parallel for reduction(|| : moved) schedule(static) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i)
+    moved = moved || norm2(particles.position[i] - position_at_build_[i]) > limit2;
+  return moved;
+}
+
+void NeighborList::build(const ParticleStore& particles, double skin_m) {
+  const std::size_t n = particles.size();
+  skin_ = skin_m;
+  ++build_count_;
+  position_at_build_ = particles.position;
+  std::vector<std::uint32_t> old_row_start = std::move(row_start_);
+  std::vector<std::uint32_t> old_partner = std::move(partner_);
+  std::vector<Vec3> old_tangential = std::move(tangential);
+  row_start_.assign(n + 1, 0);
+  partner_.clear();
+  slab_start_.assign(1, 0);
+  slab_particles_.clear();
+  tangential.clear();
+  conductance.clear();
+  if (n == 0)
+    return;
+
+  // Slabs along the longest axis of the bounding box, cut at particle
+  // coordinates so each slab holds about the same number of particles and
+  // is at least one cutoff wide.
+  const double max_radius = *std::max_element(particles.radius.begin(), particles.radius.end());
+  const double cutoff = 2.0 * max_radius + skin_;
+  Vec3 lo = particles.position[0], hi = lo;
+  for (const Vec3& p : particles.position) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const Vec3 extent = hi - lo;
+  const int axis =
+      (extent.x >= extent.y && extent.x >= extent.z) ? 0 : (extent.y >= extent.z ? 1 : 2);
+  std::vector<std::uint32_t> by_coordinate(n);
+  std::iota(by_coordinate.begin(), by_coordinate.end(), 0u);
+  std::sort(by_coordinate.begin(), by_coordinate.end(), [&](std::uint32_t a, std::uint32_t b) {
+    double ca = coordinate(particles.position[a], axis),
+           cb = coordinate(particles.position[b], axis);
+    return ca < cb || (ca == cb && a < b);
+  });
+  const int wanted_slabs = std::clamp(static_cast<int>(coordinate(extent, axis) / cutoff), 1, 512);
+  const std::size_t per_slab = (n + wanted_slabs - 1) / wanted_slabs;
+  std::vector<std::uint32_t> slab_of(n);
+  int slab = 0;
+  double slab_begin = coordinate(particles.position[by_coordinate[0]], axis);
+  std::size_t in_slab = 0;
+  for (std::uint32_t i : by_coordinate) {
+    const double c = coordinate(particles.position[i], axis);
+    if (in_slab >= per_slab && c - slab_begin >= cutoff) {
+      ++slab;
+      slab_begin = c;
+      in_slab = 0;
+    }
+    slab_of[i] = static_cast<std::uint32_t>(slab);
+    ++in_slab;
+  }
+  const int slabs = slab + 1;
+  slab_start_.assign(slabs + 1, 0);
+  for (std::uint32_t i = 0; i < n; ++i)
+    ++slab_start_[slab_of[i] + 1];
+  std::partial_sum(slab_start_.begin(), slab_start_.end(), slab_start_.begin());
+  slab_particles_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(slab_start_.begin(), slab_start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i)
+      slab_particles_[fill[slab_of[i]]++] = i;
+  }
+
+  // Pair search: j joins i's row when it comes after i (in a later slab, or
+  // in the same slab with a larger index) and the gap is below the skin.
+  const std::vector<LevelGrid> grids = build_level_grids(particles, skin_);
+  auto search = [&](std::uint32_t i, auto&& emit) {
+    const Vec3& xi = particles.position[i];
+    const double ri = particles.radius[i];
+    for (const LevelGrid& g : grids) {
+      const double range = ri + g.max_radius + skin_;
+      int c_lo[3], c_hi[3];
+      for (int a = 0; a < 3; ++a) {
+        const double x = coordinate(xi, a), o = coordinate(g.origin, a);
+        c_lo[a] = g.cell_coordinate(x - range, o, a);
+        c_hi[a] = g.cell_coordinate(x + range, o, a);
+      }
+      for (int cz = c_lo[2]; cz <= c_hi[2]; ++cz)
+        for (int cy = c_lo[1]; cy <= c_hi[1]; ++cy)
+          for (int cx = c_lo[0]; cx <= c_hi[0]; ++cx) {
+            const std::size_t c = (static_cast<std::size_t>(cz) * g.dims[1] + cy) * g.dims[0] + cx;
+            for (std::uint32_t k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
+              const std::uint32_t j = g.members[k];
+              if (slab_of[j] < slab_of[i] || (slab_of[j] == slab_of[i] && j <= i))
+                continue;
+              const double reach = ri + particles.radius[j] + skin_;
+              if (norm2(xi - particles.position[j]) < reach * reach)
+                emit(j);
+            }
+          }
+    }
+  };
+
+  // Two passes (count, then fill) keep the CSR layout independent of threads.
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    search(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++count; });
+    row_start_[i + 1] = count;
+  }
+  std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
+  partner_.resize(row_start_[n]);
+  tangential.assign(partner_.size(), Vec3{});
+  conductance.assign(partner_.size(), 0.0);
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t p = row_start_[i];
+    search(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { partner_[p++] = j; });
+    std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
+  }
+
+  // Carry the tangential history over: an old pair sat in the row of i or of
+  // j; from j's row its spring is seen from the other side (negated).
+  if (old_row_start.size() != n + 1)
+    return;
+  auto find = [&](std::uint32_t row, std::uint32_t other) -> std::int64_t {
+    auto begin = old_partner.begin() + old_row_start[row];
+    auto end = old_partner.begin() + old_row_start[row + 1];
+    auto it = std::lower_bound(begin, end, other);
+    return (it != end && *it == other) ? (it - old_partner.begin()) : -1;
+  };
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p) {
+      const std::uint32_t j = partner_[p];
+      if (std::int64_t q = find(static_cast<std::uint32_t>(i), j); q >= 0) {
+        tangential[p] = old_tangential[q];
+      } else if (std::int64_t r = find(j, static_cast<std::uint32_t>(i)); r >= 0) {
+        tangential[p] = -old_tangential[r];
+      }
+    }
+  }
+}
+
+}  // namespace cryodrill

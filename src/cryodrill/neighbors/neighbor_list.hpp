@@ -1,0 +1,81 @@
+// NeighborList: a Verlet pair list with a skin, built from multi-level cell
+// grids, that also owns the per-pair contact state.
+//
+// Design notes.
+// - Each pair is listed once, in the row of its "first" particle, so the
+//   contact law runs once per pair and Newton's third law is exact.
+// - Determinism without atomics: particles are grouped into slabs along the
+//   longest axis, each at least one cutoff (2 r_max + skin) wide, so a pair joins
+//   particles of the same or of adjacent slabs. A pair is owned by the lower
+//   slab. Processing all even slabs in parallel, then all odd slabs, never lets
+//   two threads write the same particle, and every particle sums its
+//   contributions in an order that depends on the list only, never on the
+//   thread count.
+// - Mixed sizes (1.0 and 3.6 mm spheres in the paper): particles are binned
+//   into size levels (radii within a factor 2); each level has its own grid
+//   with cells of 2 r_max(level) + skin, and a particle searches every level's
+//   grid over the box its own radius needs. Small particles never scan the
+//   large cells' crowds, and no search is O(N^2).
+// - The list is rebuilt when any particle has moved more than half the skin
+//   since the last build; contact history (tangential spring) is carried over
+//   from the old list pair by pair.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cryodrill/math/vec3.hpp"
+
+namespace cryodrill {
+
+struct ParticleStore;
+
+class NeighborList {
+ public:
+  // Builds the list for the current positions, carrying over the tangential
+  // history of every pair that was already listed.
+  void build(const ParticleStore& particles, double skin_m);
+
+  // True when some particle has moved more than skin/2 since the last build.
+  bool needs_rebuild(const ParticleStore& particles) const;
+
+  std::size_t pair_count() const { return partner_.size(); }
+  int slab_count() const { return static_cast<int>(slab_start_.size()) - 1; }
+  std::uint64_t build_count() const { return build_count_; }
+
+  // Calls visit(i, j, pair_index) for every pair, slab by slab: first all even
+  // slabs in parallel, then all odd slabs. Must be called inside an OpenMP
+  // parallel region (it uses orphaned `omp for`); outside one it runs serially.
+  template <class Visit>
+  void for_each_pair(Visit&& visit) const;
+
+  // Per-pair contact state, indexed by pair_index, written by the contact stage.
+  std::vector<Vec3> tangential;     // m, spring from the first particle's point of view
+  std::vector<double> conductance;  // W/K, 2 k a of the last contact evaluation (0: apart)
+
+ private:
+  std::vector<std::uint32_t> row_start_;       // N+1, CSR by first particle
+  std::vector<std::uint32_t> partner_;         // second particle of each pair, ascending in a row
+  std::vector<std::uint32_t> slab_start_;      // slabs+1, into slab_particles_
+  std::vector<std::uint32_t> slab_particles_;  // particles of each slab, ascending
+  std::vector<Vec3> position_at_build_;
+  double skin_ = 0.0;
+  std::uint64_t build_count_ = 0;
+};
+
+template <class Visit>
+void NeighborList::for_each_pair(Visit&& visit) const {
+  const int slabs = slab_count();
+  for (int parity = 0; parity < 2; ++parity) {
+#pragma omp for schedule(dynamic, 1)
+    for (int s = parity; s < slabs; s += 2) {
+      for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k) {
+        const std::uint32_t i = slab_particles_[k];
+        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+          visit(i, partner_[p], p);
+      }
+    }
+  }
+}
+
+}  // namespace cryodrill

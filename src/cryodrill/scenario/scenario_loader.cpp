@@ -1,0 +1,1124 @@
+// Scenario loading with toml++.
+//
+// The document is parsed once, the overrides are written into it, and then one
+// pass reads every table through a TableReader, which first rejects unknown
+// keys and then converts and range-checks each value it is asked for. Messages
+// need the line of each node; nodes that an override wrote have no line in the
+// file, so an Origins map remembers which override wrote them, and messages
+// about them name the override instead of a line.
+//
+// resolved_toml() writes numbers in their shortest round-trip form and picks
+// each temperature in degrees C so that adding kCelsiusToKelvin gives the stored
+// kelvin value back bit for bit; reloading its text gives an equal Scenario.
+#include "cryodrill/scenario/scenario_loader.hpp"
+
+#include <fmt/format.h>
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <unordered_map>
+
+namespace cryodrill {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kAbsoluteZeroC = -kCelsiusToKelvin;
+constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+
+[[noreturn]] void fail(const std::string& where, const std::string& key_path,
+                       const std::string& what) {
+  throw ScenarioError(fmt::format("{}: {}: {}", where, key_path, what));
+}
+
+[[noreturn]] void fail_override(const std::string& override_text, const std::string& what) {
+  throw ScenarioError(fmt::format("--set {}: {}", override_text, what));
+}
+
+std::string join(const std::vector<std::string_view>& words, std::string_view separator) {
+  std::string joined;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (i > 0)
+      joined += separator;
+    joined += words[i];
+  }
+  return joined;
+}
+
+// "a string", "an integer", ... for "expected X, got Y" messages.
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
+  }
+}
+
+// The double a decimal text reads as.
+double parse_double(const std::string& text) {
+  double value = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), value);
+  return value;
+}
+
+// Shortest text that reads back as the same double, always with a '.' or an
+// exponent so that TOML sees a float; large magnitudes in exponent form (4e+07).
+std::string format_number(double value) {
+  if (std::abs(value) >= 1e6 && std::isfinite(value)) {
+    for (int digits = 0; digits <= 17; ++digits) {
+      std::string text = fmt::format("{:.{}e}", value, digits);
+      if (parse_double(text) == value)
+        return text;
+    }
+  }
+  std::string text = fmt::format("{}", value);
+  if (text.find_first_of(".eEn") == std::string::npos)
+    text += ".0";
+  return text;
+}
+
+// A TOML basic string.
+std::string quote(std::string_view text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"') {
+      quoted += "\\\"";
+    } else if (c == '\\') {
+      quoted += "\\\\";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      quoted += fmt::format("\\u{:04X}", static_cast<unsigned>(byte));
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "\"";
+}
+
+// The degrees C that load back as exactly `kelvin`: the shortest decimal that
+// does, else a double within a few ulps of kelvin - 273.15 that does, else
+// kelvin - 273.15 itself.
+double kelvin_to_celsius(double kelvin) {
+  const double nearest = kelvin - kCelsiusToKelvin;
+  for (int digits = 1; digits <= 17; ++digits) {
+    const double candidate = parse_double(fmt::format("{:.{}g}", nearest, digits));
+    if (candidate + kCelsiusToKelvin == kelvin)
+      return candidate;
+  }
+  double up = nearest;
+  double down = nearest;
+  for (int step = 0; step < 8; ++step) {
+    up = std::nextafter(up, kInfinity);
+    if (up + kCelsiusToKelvin == kelvin)
+      return up;
+    down = std::nextafter(down, -kInfinity);
+    if (down + kCelsiusToKelvin == kelvin)
+      return down;
+  }
+  return nearest;
+}
+
+// Where the nodes of the document come from: a line of the scenario file, or an
+// override.
+class Origins {
+ public:
+  explicit Origins(std::string file) : file_(std::move(file)) {}
+
+  // Records that `node` and everything below it were written by an override.
+  void mark(const toml::node& node, const std::string& override_text) {
+    by_override_[&node] = override_text;
+    if (const toml::table* table = node.as_table()) {
+      for (auto&& [key, child] : *table)
+        mark(child, override_text);
+    } else if (const toml::array* array = node.as_array()) {
+      for (const toml::node& child : *array)
+        mark(child, override_text);
+    }
+  }
+
+  // "<file>:<line>" or "--set KEY=VALUE".
+  std::string where(const toml::node& node) const {
+    if (const auto it = by_override_.find(&node); it != by_override_.end()) {
+      return "--set " + it->second;
+    }
+    return fmt::format("{}:{}", file_, std::max<toml::source_index>(node.source().begin.line, 1));
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::unordered_map<const toml::node*, std::string> by_override_;
+};
+
+// An allowed range of a number, and the words for it.
+struct Bounds {
+  double low = -kInfinity;
+  bool low_inclusive = false;
+  double high = kInfinity;
+  bool high_inclusive = false;
+
+  bool contains(double value) const {
+    const bool above_low = low_inclusive ? value >= low : value > low;
+    const bool below_high = high_inclusive ? value <= high : value < high;
+    return above_low && below_high;
+  }
+
+  std::string describe() const {
+    if (high == kInfinity)
+      return fmt::format("must be {} {}", low_inclusive ? ">=" : ">", low);
+    return fmt::format("must be in {}{}, {}{}", low_inclusive ? "[" : "(", low, high,
+                       high_inclusive ? "]" : ")");
+  }
+};
+
+constexpr Bounds kAnyNumber{};
+constexpr Bounds kPositive{0.0, false, kInfinity, false};
+constexpr Bounds kNonNegative{0.0, true, kInfinity, false};
+constexpr Bounds kAboveAbsoluteZero{kAbsoluteZeroC, false, kInfinity, false};
+
+// Value conversions: each checks the type and range of one node.
+double to_number(const Origins& origins, const toml::node& node, const std::string& path,
+                 const Bounds& bounds) {
+  double value = 0.0;
+  if (const auto* integer = node.as_integer()) {
+    value = static_cast<double>(integer->get());
+  } else if (const auto* floating = node.as_floating_point()) {
+    value = floating->get();
+  } else {
+    fail(origins.where(node), path, "expected a number, got " + type_name(node));
+  }
+  if (!std::isfinite(value))
+    fail(origins.where(node), path, "must be a finite number");
+  if (!bounds.contains(value)) {
+    fail(origins.where(node), path, fmt::format("{} (got {})", bounds.describe(), value));
+  }
+  return value;
+}
+
+std::int64_t to_integer(const Origins& origins, const toml::node& node, const std::string& path,
+                        std::int64_t minimum, std::int64_t maximum) {
+  const auto* integer = node.as_integer();
+  if (integer == nullptr) {
+    fail(origins.where(node), path, "expected an integer, got " + type_name(node));
+  }
+  const std::int64_t value = integer->get();
+  if (value < minimum) {
+    fail(origins.where(node), path, fmt::format("must be >= {} (got {})", minimum, value));
+  }
+  if (value > maximum) {
+    fail(origins.where(node), path, fmt::format("must be <= {} (got {})", maximum, value));
+  }
+  return value;
+}
+
+std::string to_string(const Origins& origins, const toml::node& node, const std::string& path) {
+  const auto* string = node.as_string();
+  if (string == nullptr)
+    fail(origins.where(node), path, "expected a string, got " + type_name(node));
+  return string->get();
+}
+
+const toml::array& to_array(const Origins& origins, const toml::node& node, const std::string& path,
+                            std::size_t size, std::string_view of) {
+  const toml::array* array = node.as_array();
+  if (array == nullptr) {
+    fail(origins.where(node), path,
+         fmt::format("expected an array of {} {}, got {}", size, of, type_name(node)));
+  }
+  if (array->size() != size) {
+    fail(origins.where(node), path,
+         fmt::format("expected an array of {} {}, got {} element{}", size, of, array->size(),
+                     array->size() == 1 ? "" : "s"));
+  }
+  return *array;
+}
+
+template <std::size_t N>
+std::array<double, N> to_numbers(const Origins& origins, const toml::node& node,
+                                 const std::string& path, const Bounds& bounds) {
+  const toml::array& array = to_array(origins, node, path, N, "numbers");
+  std::array<double, N> numbers{};
+  for (std::size_t i = 0; i < N; ++i) {
+    numbers[i] = to_number(origins, array[i], fmt::format("{}[{}]", path, i), bounds);
+  }
+  return numbers;
+}
+
+// Reads the keys of one table. The constructor rejects keys not in `allowed`.
+class TableReader {
+ public:
+  TableReader(const Origins& origins, const toml::table& table, std::string path,
+              std::vector<std::string_view> allowed, std::string_view kind = "")
+      : origins_(origins), table_(table), path_(std::move(path)) {
+    for (auto&& [key, node] : table_) {
+      if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end()) {
+        const std::string here = kind.empty() ? std::string("here") : std::string(kind);
+        fail(origins_.where(node), key_path(key.str()),
+             fmt::format("unknown key (allowed {}: {})", here, join(allowed, ", ")));
+      }
+    }
+  }
+
+  const Origins& origins() const { return origins_; }
+  const std::string& path() const { return path_; }
+  std::string where() const { return origins_.where(table_); }
+
+  std::string key_path(std::string_view key) const {
+    return path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
+  }
+
+  const toml::node* find(std::string_view key) const { return table_.get(key); }
+
+  // A required key; missing, the message points at the enclosing table.
+  const toml::node& require(std::string_view key) const {
+    const toml::node* node = table_.get(key);
+    if (node == nullptr)
+      fail(where(), key_path(key), "missing (required)");
+    return *node;
+  }
+
+  double number(std::string_view key, double fallback, const Bounds& bounds) const {
+    const toml::node* node = find(key);
+    return node == nullptr ? fallback : to_number(origins_, *node, key_path(key), bounds);
+  }
+
+  double required_number(std::string_view key, const Bounds& bounds) const {
+    return to_number(origins_, require(key), key_path(key), bounds);
+  }
+
+  std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t minimum,
+                       std::int64_t maximum) const {
+    const toml::node* node = find(key);
+    return node == nullptr ? fallback
+                           : to_integer(origins_, *node, key_path(key), minimum, maximum);
+  }
+
+  std::int64_t required_integer(std::string_view key, std::int64_t minimum,
+                                std::int64_t maximum) const {
+    return to_integer(origins_, require(key), key_path(key), minimum, maximum);
+  }
+
+  std::string required_string(std::string_view key) const {
+    return to_string(origins_, require(key), key_path(key));
+  }
+
+  // One of a fixed set of words (type = "plane").
+  std::string required_choice(std::string_view key, std::vector<std::string_view> choices) const {
+    std::string value = required_string(key);
+    if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+      std::vector<std::string> quoted;
+      for (const std::string_view choice : choices)
+        quoted.push_back(quote(choice));
+      std::vector<std::string_view> words(quoted.begin(), quoted.end());
+      fail(origins_.where(*find(key)), key_path(key),
+           fmt::format("expected {}, got {}", join(words, " or "), quote(value)));
+    }
+    return value;
+  }
+
+  Vec3 vec3(std::string_view key, const Vec3& fallback) const {
+    const toml::node* node = find(key);
+    if (node == nullptr)
+      return fallback;
+    const auto xyz = to_numbers<3>(origins_, *node, key_path(key), kAnyNumber);
+    return {xyz[0], xyz[1], xyz[2]};
+  }
+
+  Vec3 required_vec3(std::string_view key) const {
+    require(key);
+    return vec3(key, {});
+  }
+
+  std::array<double, 2> vec2(std::string_view key, const std::array<double, 2>& fallback) const {
+    const toml::node* node = find(key);
+    return node == nullptr ? fallback : to_numbers<2>(origins_, *node, key_path(key), kAnyNumber);
+  }
+
+  // An optional sub-table; nullptr when absent.
+  const toml::table* subtable(std::string_view key) const {
+    const toml::node* node = find(key);
+    if (node == nullptr)
+      return nullptr;
+    const toml::table* table = node->as_table();
+    if (table == nullptr) {
+      fail(origins_.where(*node), key_path(key), "expected a table, got " + type_name(*node));
+    }
+    return table;
+  }
+
+  const toml::table& required_subtable(std::string_view key) const {
+    require(key);
+    return *subtable(key);
+  }
+
+  // The tables of an array of tables ([[key]]); empty when absent.
+  std::vector<const toml::table*> array_of_tables(std::string_view key) const {
+    std::vector<const toml::table*> tables;
+    const toml::node* node = find(key);
+    if (node == nullptr)
+      return tables;
+    const toml::array* array = node->as_array();
+    if (array == nullptr) {
+      fail(origins_.where(*node), key_path(key),
+           fmt::format("expected an array of tables ([[{}]]), got {}", key, type_name(*node)));
+    }
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const toml::node& element = (*array)[i];
+      if (!element.is_table()) {
+        fail(origins_.where(element), fmt::format("{}[{}]", key_path(key), i),
+             "expected a table, got " + type_name(element));
+      }
+      tables.push_back(element.as_table());
+    }
+    return tables;
+  }
+
+ private:
+  const Origins& origins_;
+  const toml::table& table_;
+  std::string path_;
+};
+
+// A key's place, for cross checks made after reading.
+struct Place {
+  std::string where;
+  std::string path;
+};
+
+// Material names appear in particle CSV files, so they are kept simple.
+void check_material_name(const TableReader& reader, std::string_view key, const std::string& name) {
+  const bool bad_char = std::any_of(name.begin(), name.end(), [](char c) {
+    return c == ',' || c == '"' || std::isspace(static_cast<unsigned char>(c)) != 0;
+  });
+  if (name.empty() || bad_char) {
+    fail(reader.origins().where(*reader.find(key)), reader.key_path(key),
+         fmt::format("{} is not a material name (non-empty, no commas, quotes or spaces)",
+                     quote(name)));
+  }
+}
+
+// A reference to a declared material.
+std::string read_material_reference(const TableReader& reader, std::string_view key,
+                                    const std::vector<MaterialSettings>& materials) {
+  std::string name = reader.required_string(key);
+  const bool declared = std::any_of(materials.begin(), materials.end(),
+                                    [&](const MaterialSettings& m) { return m.name == name; });
+  if (!declared) {
+    fail(reader.origins().where(*reader.find(key)), reader.key_path(key),
+         fmt::format("no [[material]] named {}", quote(name)));
+  }
+  return name;
+}
+
+SimulationSettings read_simulation(const Origins& origins, const toml::table& table) {
+  const TableReader reader(origins, table, "simulation",
+                           {"duration_s", "time_step_s", "rayleigh_fraction", "gravity_m_s2",
+                            "thermal_every", "neighbor_skin_m", "threads"});
+  SimulationSettings simulation;
+  simulation.duration_s = reader.number("duration_s", simulation.duration_s, kPositive);
+  simulation.time_step_s = reader.number("time_step_s", simulation.time_step_s, kNonNegative);
+  simulation.rayleigh_fraction =
+      reader.number("rayleigh_fraction", simulation.rayleigh_fraction, {0.0, false, 1.0, true});
+  simulation.gravity_m_s2 = reader.vec3("gravity_m_s2", simulation.gravity_m_s2);
+  simulation.thermal_every =
+      static_cast<int>(reader.integer("thermal_every", simulation.thermal_every, 0, kIntMax));
+  simulation.neighbor_skin_m =
+      reader.number("neighbor_skin_m", simulation.neighbor_skin_m, kNonNegative);
+  simulation.threads = static_cast<int>(reader.integer("threads", simulation.threads, 0, kIntMax));
+  return simulation;
+}
+
+OutputSettings read_output(const Origins& origins, const toml::table& table) {
+  const TableReader reader(origins, table, "output", {"timeseries_every_s", "snapshot_every_s"});
+  OutputSettings output;
+  output.timeseries_every_s =
+      reader.number("timeseries_every_s", output.timeseries_every_s, kPositive);
+  output.snapshot_every_s =
+      reader.number("snapshot_every_s", output.snapshot_every_s, kNonNegative);
+  return output;
+}
+
+// heat_capacity_table = [[T_c, c], ...]: at least two rows, T strictly
+// ascending, c > 0; returned with T in K.
+std::vector<std::pair<double, double>> read_heat_capacity_table(const Origins& origins,
+                                                                const toml::node& node,
+                                                                const std::string& path) {
+  const toml::array* rows = node.as_array();
+  if (rows == nullptr) {
+    fail(origins.where(node), path,
+         "expected an array of [temperature_c, c_j_kgk] rows, got " + type_name(node));
+  }
+  if (rows->size() < 2) {
+    fail(origins.where(node), path,
+         fmt::format("needs at least 2 rows [temperature_c, c_j_kgk], got {}", rows->size()));
+  }
+  std::vector<std::pair<double, double>> table_k;
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    const std::string row_path = fmt::format("{}[{}]", path, i);
+    const toml::array& row =
+        to_array(origins, (*rows)[i], row_path, 2, "numbers [temperature_c, c_j_kgk]");
+    const double temperature_c = to_number(origins, row[0], row_path + "[0]", kAboveAbsoluteZero);
+    const double heat_capacity = to_number(origins, row[1], row_path + "[1]", kPositive);
+    const double temperature_k = temperature_c + kCelsiusToKelvin;
+    if (!table_k.empty() && !(temperature_k > table_k.back().first)) {
+      fail(origins.where(row[0]), row_path + "[0]",
+           "temperatures must be strictly ascending (more than the row before)");
+    }
+    table_k.emplace_back(temperature_k, heat_capacity);
+  }
+  return table_k;
+}
+
+MaterialSettings read_material(const Origins& origins, const toml::table& table,
+                               const std::string& path) {
+  const TableReader reader(origins, table, path,
+                           {"name", "density_kg_m3", "shear_modulus_pa", "poisson_ratio",
+                            "conductivity_w_mk", "heat_capacity_j_kgk", "heat_capacity_table"});
+  MaterialSettings material;
+  material.name = reader.required_string("name");
+  check_material_name(reader, "name", material.name);
+  material.density_kg_m3 = reader.number("density_kg_m3", material.density_kg_m3, kPositive);
+  material.shear_modulus_pa =
+      reader.number("shear_modulus_pa", material.shear_modulus_pa, kPositive);
+  material.poisson_ratio =
+      reader.number("poisson_ratio", material.poisson_ratio, {-1.0, false, 0.5, false});
+  material.conductivity_w_mk =
+      reader.number("conductivity_w_mk", material.conductivity_w_mk, kNonNegative);
+
+  // Either a constant heat capacity or a table c(T), not both.
+  if (const toml::node* heat_table = reader.find("heat_capacity_table")) {
+    if (reader.find("heat_capacity_j_kgk") != nullptr) {
+      fail(origins.where(*heat_table), reader.key_path("heat_capacity_table"),
+           "give heat_capacity_j_kgk or heat_capacity_table, not both");
+    }
+    material.heat_capacity_table_k =
+        read_heat_capacity_table(origins, *heat_table, reader.key_path("heat_capacity_table"));
+  } else {
+    material.heat_capacity_j_kgk =
+        reader.number("heat_capacity_j_kgk", material.heat_capacity_j_kgk, kPositive);
+  }
+  return material;
+}
+
+InteractionSettings read_interaction(const Origins& origins, const toml::table& table,
+                                     const std::string& path,
+                                     const std::vector<MaterialSettings>& materials) {
+  const TableReader reader(origins, table, path,
+                           {"materials", "friction", "restitution", "rolling_friction"});
+  InteractionSettings interaction;
+
+  // materials = ["a", "b"], both declared.
+  const std::string names_path = reader.key_path("materials");
+  const toml::array& names =
+      to_array(origins, reader.require("materials"), names_path, 2, "material names");
+  std::array<std::string, 2> pair;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const std::string element_path = fmt::format("{}[{}]", names_path, i);
+    pair[i] = to_string(origins, names[i], element_path);
+    const bool declared = std::any_of(materials.begin(), materials.end(),
+                                      [&](const MaterialSettings& m) { return m.name == pair[i]; });
+    if (!declared) {
+      fail(origins.where(names[i]), element_path,
+           fmt::format("no [[material]] named {}", quote(pair[i])));
+    }
+  }
+  interaction.material_a = pair[0];
+  interaction.material_b = pair[1];
+
+  interaction.friction = reader.number("friction", interaction.friction, kNonNegative);
+  interaction.restitution =
+      reader.number("restitution", interaction.restitution, {0.0, false, 1.0, true});
+  interaction.rolling_friction =
+      reader.number("rolling_friction", interaction.rolling_friction, kNonNegative);
+  return interaction;
+}
+
+WallSettings read_wall(const Origins& origins, const toml::table& table, const std::string& path,
+                       const std::vector<MaterialSettings>& materials) {
+  // The type decides which geometry keys are allowed.
+  const TableReader type_reader(
+      origins, table, path,
+      {"type", "point_m", "normal", "center_m", "radius_m", "material", "temperature_c"});
+  const std::string type = type_reader.required_choice("type", {"plane", "cylinder"});
+  WallSettings wall;
+  wall.type = type == "plane" ? WallType::kPlane : WallType::kCylinder;
+  const TableReader reader =
+      wall.type == WallType::kPlane
+          ? TableReader(origins, table, path,
+                        {"type", "point_m", "normal", "material", "temperature_c"},
+                        "for type = \"plane\"")
+          : TableReader(origins, table, path,
+                        {"type", "center_m", "radius_m", "material", "temperature_c"},
+                        "for type = \"cylinder\"");
+
+  if (wall.type == WallType::kPlane) {
+    // A plane: a point on it and a nonzero normal, normalised here (left as
+    // given when it is already of unit length, so that reloading changes nothing).
+    wall.point_m = reader.vec3("point_m", wall.point_m);
+    const Vec3 normal = reader.vec3("normal", wall.normal);
+    const double length2 = norm2(normal);
+    if (length2 == 0.0) {
+      fail(origins.where(*reader.find("normal")), reader.key_path("normal"), "must be nonzero");
+    }
+    wall.normal = std::abs(length2 - 1.0) <= 1e-12 ? normal : normal * (1.0 / std::sqrt(length2));
+  } else {
+    // A vertical cylinder that keeps particles inside.
+    const auto center = reader.vec2("center_m", {wall.center_x_m, wall.center_y_m});
+    wall.center_x_m = center[0];
+    wall.center_y_m = center[1];
+    wall.radius_m = reader.required_number("radius_m", kPositive);
+  }
+
+  wall.material = read_material_reference(reader, "material", materials);
+  if (const toml::node* temperature = reader.find("temperature_c")) {
+    wall.temperature_k =
+        to_number(origins, *temperature, reader.key_path("temperature_c"), kAboveAbsoluteZero) +
+        kCelsiusToKelvin;
+  }
+  return wall;
+}
+
+RegionSettings read_region(const Origins& origins, const toml::table& table,
+                           const std::string& path) {
+  const TableReader type_reader(
+      origins, table, path,
+      {"type", "center_m", "radius_m", "z_min_m", "z_max_m", "min_m", "max_m"});
+  const std::string type = type_reader.required_choice("type", {"cylinder", "box"});
+  RegionSettings region;
+
+  if (type == "cylinder") {
+    // A vertical cylinder between two heights.
+    const TableReader reader(origins, table, path,
+                             {"type", "center_m", "radius_m", "z_min_m", "z_max_m"},
+                             "for type = \"cylinder\"");
+    region.type = RegionType::kCylinder;
+    const auto center = reader.vec2("center_m", {region.center_x_m, region.center_y_m});
+    region.center_x_m = center[0];
+    region.center_y_m = center[1];
+    region.radius_m = reader.required_number("radius_m", kPositive);
+    region.min_m.z = reader.required_number("z_min_m", kAnyNumber);
+    region.max_m.z = reader.required_number("z_max_m", kAnyNumber);
+    if (!(region.max_m.z > region.min_m.z)) {
+      fail(origins.where(*reader.find("z_max_m")), reader.key_path("z_max_m"),
+           fmt::format("must be > z_min_m ({})", region.min_m.z));
+    }
+  } else {
+    // An axis-aligned box, max_m > min_m in every component.
+    const TableReader reader(origins, table, path, {"type", "min_m", "max_m"},
+                             "for type = \"box\"");
+    region.type = RegionType::kBox;
+    region.min_m = reader.required_vec3("min_m");
+    region.max_m = reader.required_vec3("max_m");
+    const std::array<double, 3> low = {region.min_m.x, region.min_m.y, region.min_m.z};
+    const std::array<double, 3> high = {region.max_m.x, region.max_m.y, region.max_m.z};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!(high[i] > low[i])) {
+        fail(origins.where(*reader.find("max_m")),
+             fmt::format("{}[{}]", reader.key_path("max_m"), i),
+             fmt::format("must be > min_m[{}] ({})", i, low[i]));
+      }
+    }
+  }
+  return region;
+}
+
+GenerateSettings read_generate(const Origins& origins, const toml::table& table,
+                               const std::string& path,
+                               const std::vector<MaterialSettings>& materials) {
+  const TableReader reader(origins, table, path,
+                           {"count", "diameter_m", "material", "temperature_c", "seed", "region"});
+  GenerateSettings generate;
+  generate.count = static_cast<int>(reader.required_integer("count", 1, kIntMax));
+  generate.diameter_m = reader.number("diameter_m", generate.diameter_m, kPositive);
+  generate.material = read_material_reference(reader, "material", materials);
+  generate.temperature_k =
+      reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
+  generate.seed = static_cast<std::uint64_t>(reader.integer("seed", 1, 0, kInt64Max));
+  generate.region =
+      read_region(origins, reader.required_subtable("region"), reader.key_path("region"));
+  return generate;
+}
+
+// [particles]: exactly one of csv = "path" and [particles.generate].
+ParticleSourceSettings read_particles(const TableReader& reader,
+                                      const std::filesystem::path& base_dir,
+                                      const std::vector<MaterialSettings>& materials,
+                                      Place& source_place) {
+  const Origins& origins = reader.origins();
+  const toml::node* csv = reader.find("csv");
+  const toml::node* generate = reader.find("generate");
+  if (csv != nullptr && generate != nullptr) {
+    fail(reader.where(), reader.path(),
+         "give either csv = \"...\" or [particles.generate], not both");
+  }
+  if (csv == nullptr && generate == nullptr) {
+    fail(reader.where(), reader.path(),
+         "missing a particle source: csv = \"...\" or [particles.generate]");
+  }
+
+  ParticleSourceSettings particles;
+  if (csv != nullptr) {
+    // The CSV path is relative to the scenario file's directory, and must exist.
+    const std::string text = to_string(origins, *csv, reader.key_path("csv"));
+    if (text.empty())
+      fail(origins.where(*csv), reader.key_path("csv"), "must not be empty");
+    std::error_code error;
+    std::filesystem::path path = std::filesystem::path(text);
+    if (path.is_relative())
+      path = base_dir / path;
+    path = std::filesystem::absolute(path, error).lexically_normal();
+    if (error || !std::filesystem::is_regular_file(path, error)) {
+      fail(origins.where(*csv), reader.key_path("csv"),
+           fmt::format("file not found: {}", path.string()));
+    }
+    particles.csv = path;
+    source_place = {origins.where(*csv), reader.key_path("csv")};
+  } else {
+    const toml::table& generate_table = reader.required_subtable("generate");
+    particles.generate =
+        read_generate(origins, generate_table, reader.key_path("generate"), materials);
+    source_place = {origins.where(*generate_table.get("material")),
+                    reader.key_path("generate.material")};
+  }
+  return particles;
+}
+
+// Every pair of materials that can touch needs an [[interaction]]: particle
+// materials with each other and with every wall material. Particle materials
+// are generate.material, or for a CSV source every declared material that no
+// wall uses (all declared materials if walls use them all).
+void check_touching_pairs(const Scenario& scenario, const Place& particle_place,
+                          const std::vector<Place>& wall_places) {
+  std::set<std::pair<std::string, std::string>> declared;
+  for (const InteractionSettings& interaction : scenario.interactions) {
+    declared.insert(std::minmax(interaction.material_a, interaction.material_b));
+  }
+  const auto has = [&](const std::string& a, const std::string& b) {
+    return declared.count(std::minmax(a, b)) > 0;
+  };
+
+  std::vector<std::string> particle_materials;
+  if (scenario.particles.generate) {
+    particle_materials.push_back(scenario.particles.generate->material);
+  } else {
+    for (const MaterialSettings& material : scenario.materials) {
+      const bool wall_only =
+          std::any_of(scenario.walls.begin(), scenario.walls.end(),
+                      [&](const WallSettings& wall) { return wall.material == material.name; });
+      if (!wall_only)
+        particle_materials.push_back(material.name);
+    }
+    if (particle_materials.empty()) {
+      for (const MaterialSettings& material : scenario.materials) {
+        particle_materials.push_back(material.name);
+      }
+    }
+  }
+
+  for (std::size_t i = 0; i < particle_materials.size(); ++i) {
+    for (std::size_t j = i; j < particle_materials.size(); ++j) {
+      if (!has(particle_materials[i], particle_materials[j])) {
+        fail(particle_place.where, particle_place.path,
+             fmt::format("particles of {} and {} touch, but no [[interaction]] has materials = "
+                         "[{}, {}]",
+                         quote(particle_materials[i]), quote(particle_materials[j]),
+                         quote(particle_materials[i]), quote(particle_materials[j])));
+      }
+    }
+  }
+  for (std::size_t w = 0; w < scenario.walls.size(); ++w) {
+    const std::string& wall_material = scenario.walls[w].material;
+    for (const std::string& particle_material : particle_materials) {
+      if (!has(particle_material, wall_material)) {
+        fail(wall_places[w].where, wall_places[w].path,
+             fmt::format("particles of {} touch this wall, but no [[interaction]] has "
+                         "materials = [{}, {}]",
+                         quote(particle_material), quote(particle_material), quote(wall_material)));
+      }
+    }
+  }
+}
+
+Scenario read_scenario(const Origins& origins, const toml::table& root,
+                       const std::filesystem::path& base_dir) {
+  static const toml::table kEmptyTable;
+  const TableReader reader(origins, root, "",
+                           {"simulation", "output", "material", "interaction", "wall", "particles"},
+                           "at the top level");
+  Scenario scenario;
+
+  // [simulation] and [output]: every key optional.
+  const toml::table* simulation = reader.subtable("simulation");
+  scenario.simulation = read_simulation(origins, simulation ? *simulation : kEmptyTable);
+  const toml::table* output = reader.subtable("output");
+  scenario.output = read_output(origins, output ? *output : kEmptyTable);
+
+  // [[material]]: at least one, names unique.
+  const std::vector<const toml::table*> materials = reader.array_of_tables("material");
+  if (materials.empty())
+    fail(reader.where(), "material", "at least one [[material]] is required");
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const std::string path = fmt::format("material[{}]", i);
+    MaterialSettings material = read_material(origins, *materials[i], path);
+    for (std::size_t j = 0; j < scenario.materials.size(); ++j) {
+      if (scenario.materials[j].name == material.name) {
+        fail(
+            origins.where(*materials[i]->get("name")), path + ".name",
+            fmt::format("duplicate material name {} (also material[{}])", quote(material.name), j));
+      }
+    }
+    scenario.materials.push_back(std::move(material));
+  }
+
+  // [[interaction]]: declared materials, at most one per pair (in either order).
+  const std::vector<const toml::table*> interactions = reader.array_of_tables("interaction");
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    const std::string path = fmt::format("interaction[{}]", i);
+    InteractionSettings interaction =
+        read_interaction(origins, *interactions[i], path, scenario.materials);
+    const auto pair = std::minmax(interaction.material_a, interaction.material_b);
+    for (std::size_t j = 0; j < scenario.interactions.size(); ++j) {
+      const InteractionSettings& other = scenario.interactions[j];
+      if (std::minmax(other.material_a, other.material_b) == pair) {
+        fail(origins.where(*interactions[i]->get("materials")), path + ".materials",
+             fmt::format("duplicate interaction for {} and {} (also interaction[{}])",
+                         quote(pair.first), quote(pair.second), j));
+      }
+    }
+    scenario.interactions.push_back(std::move(interaction));
+  }
+
+  // [[wall]].
+  const std::vector<const toml::table*> walls = reader.array_of_tables("wall");
+  std::vector<Place> wall_places;
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    const std::string path = fmt::format("wall[{}]", i);
+    scenario.walls.push_back(read_wall(origins, *walls[i], path, scenario.materials));
+    wall_places.push_back({origins.where(*walls[i]->get("material")), path + ".material"});
+  }
+
+  // [particles], then the pairs that touch.
+  const TableReader particles(origins, reader.required_subtable("particles"), "particles",
+                              {"csv", "generate"});
+  Place particle_place;
+  scenario.particles = read_particles(particles, base_dir, scenario.materials, particle_place);
+  check_touching_pairs(scenario, particle_place, wall_places);
+  return scenario;
+}
+
+bool is_index(std::string_view part) {
+  return !part.empty() && part.size() <= 9 &&
+         std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string_view trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos)
+    return {};
+  const auto last = text.find_last_not_of(" \t");
+  return text.substr(first, last - first + 1);
+}
+
+// Writes one "KEY=VALUE" override into the document, creating missing tables
+// (and arrays of tables where the next part of KEY is a number).
+void apply_override(toml::table& root, const std::string& text, Origins& origins) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos)
+    fail_override(text, "expected KEY=VALUE");
+  const std::string_view key = trim(std::string_view(text).substr(0, equals));
+  const std::string_view value_text = trim(std::string_view(text).substr(equals + 1));
+  if (key.empty())
+    fail_override(text, "KEY is empty");
+  if (value_text.empty())
+    fail_override(text, "VALUE is empty");
+
+  // KEY: dotted parts, none empty.
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    parts.emplace_back(trim(key.substr(start, dot == std::string_view::npos ? dot : dot - start)));
+    if (parts.back().empty())
+      fail_override(text, fmt::format("KEY {} has an empty part", key));
+    if (dot == std::string_view::npos)
+      break;
+    start = dot + 1;
+  }
+
+  // VALUE: one TOML value, as it would follow "v = " in a file.
+  toml::table parsed;
+  try {
+    parsed = toml::parse(fmt::format("v = {}", value_text), std::string_view("--set"));
+  } catch (const toml::parse_error& error) {
+    fail_override(text, fmt::format("VALUE {} is not a TOML value ({}); strings need quotes, "
+                                    "e.g. material.0.name=\"soil\"",
+                                    value_text, error.description()));
+  }
+  if (parsed.size() != 1 || parsed.get("v") == nullptr) {
+    fail_override(text, "VALUE must be a single TOML value");
+  }
+  toml::node& value = *parsed.get("v");
+
+  // Walk to the parent of the last part, creating what is missing.
+  toml::node* current = &root;
+  std::string shown;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool next_is_index = is_index(parts[i + 1]);
+    if (toml::table* table = current->as_table()) {
+      if (is_index(part)) {
+        fail_override(text, fmt::format("{} is a table, not an array; {} is not a key",
+                                        shown.empty() ? "the top level" : shown, part));
+      }
+      shown = shown.empty() ? part : shown + "." + part;
+      toml::node* child = table->get(part);
+      if (child == nullptr) {
+        if (next_is_index) {
+          table->insert_or_assign(part, toml::array{});
+        } else {
+          table->insert_or_assign(part, toml::table{});
+        }
+        child = table->get(part);
+        origins.mark(*child, text);
+      }
+      current = child;
+    } else if (toml::array* array = current->as_array()) {
+      if (!is_index(part)) {
+        fail_override(text, fmt::format("{} is an array; the next part of KEY must be an "
+                                        "element number (0, 1, ...), not {}",
+                                        shown, part));
+      }
+      const std::size_t index = std::stoul(part);
+      shown += fmt::format("[{}]", index);
+      if (index > array->size()) {
+        fail_override(text, fmt::format("{}: index out of range (there are {} elements)", shown,
+                                        array->size()));
+      }
+      if (index == array->size()) {
+        if (next_is_index) {
+          array->push_back(toml::array{});
+        } else {
+          array->push_back(toml::table{});
+        }
+        origins.mark(array->back(), text);
+      }
+      current = &(*array)[index];
+    } else {
+      fail_override(text, fmt::format("{} is {}, not a table", shown, type_name(*current)));
+    }
+  }
+
+  // Set the last part: a key of a table, or an element of an array.
+  const std::string& last = parts.back();
+  if (toml::table* table = current->as_table()) {
+    if (is_index(last)) {
+      fail_override(text, fmt::format("{} is a table, not an array; {} is not a key",
+                                      shown.empty() ? "the top level" : shown, last));
+    }
+    value.visit([&](auto& concrete) { table->insert_or_assign(last, std::move(concrete)); });
+    origins.mark(*table->get(last), text);
+  } else if (toml::array* array = current->as_array()) {
+    if (!is_index(last)) {
+      fail_override(text, fmt::format("{} is an array; the last part of KEY must be an "
+                                      "element number (0, 1, ...), not {}",
+                                      shown, last));
+    }
+    const std::size_t index = std::stoul(last);
+    if (index > array->size()) {
+      fail_override(text, fmt::format("{}[{}]: index out of range (there are {} elements)", shown,
+                                      index, array->size()));
+    }
+    if (index == array->size()) {
+      value.visit([&](auto& concrete) { array->push_back(std::move(concrete)); });
+    } else {
+      value.visit([&](auto& concrete) {
+        array->replace(array->cbegin() + static_cast<std::ptrdiff_t>(index), std::move(concrete));
+      });
+    }
+    origins.mark((*array)[index], text);
+  } else {
+    fail_override(text, fmt::format("{} is {}, not a table", shown, type_name(*current)));
+  }
+}
+
+std::string format_vec3(const Vec3& v) {
+  return fmt::format("[{}, {}, {}]", format_number(v.x), format_number(v.y), format_number(v.z));
+}
+
+std::string format_vec2(double x, double y) {
+  return fmt::format("[{}, {}]", format_number(x), format_number(y));
+}
+
+}  // namespace
+
+Scenario load_scenario_string(std::string_view text, const std::string& name,
+                              const std::filesystem::path& base_dir,
+                              const std::vector<std::string>& overrides) {
+  Origins origins(name);
+
+  // Parse; a syntax error names toml++'s line.
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(name));
+  } catch (const toml::parse_error& error) {
+    throw ScenarioError(fmt::format("{}:{}: TOML syntax error: {}", name,
+                                    std::max<toml::source_index>(error.source().begin.line, 1),
+                                    error.description()));
+  }
+
+  // Overrides go into the document, then everything is checked together.
+  for (const std::string& override_text : overrides)
+    apply_override(root, override_text, origins);
+  Scenario scenario = read_scenario(origins, root, base_dir);
+  scenario.source = name;
+  return scenario;
+}
+
+Scenario load_scenario_file(const std::filesystem::path& path,
+                            const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw ScenarioError(fmt::format("{}: scenario file not found", path.string()));
+  }
+  std::ifstream stream(path, std::ios::binary);
+  std::ostringstream text;
+  text << stream.rdbuf();
+  if (!stream || stream.bad()) {
+    throw ScenarioError(fmt::format("{}: cannot read the scenario file", path.string()));
+  }
+  const std::filesystem::path absolute = std::filesystem::absolute(path, error).lexically_normal();
+  Scenario scenario =
+      load_scenario_string(text.str(), path.string(), absolute.parent_path(), overrides);
+  scenario.source = absolute;
+  return scenario;
+}
+
+std::string resolved_toml(const Scenario& scenario) {
+  std::string out;
+  const auto line = [&](std::string_view key, const std::string& value) {
+    out += fmt::format("{} = {}\n", key, value);
+  };
+
+  // A comment naming the source, with control characters made harmless.
+  std::string source = scenario.source.string();
+  std::replace_if(
+      source.begin(), source.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; },
+      '?');
+  out += "# Fully resolved scenario: every key, defaults included (temperatures in degrees C).\n";
+  out += fmt::format("# Source: {}\n", source);
+
+  const SimulationSettings& simulation = scenario.simulation;
+  out += "\n[simulation]\n";
+  line("duration_s", format_number(simulation.duration_s));
+  line("time_step_s", format_number(simulation.time_step_s));
+  line("rayleigh_fraction", format_number(simulation.rayleigh_fraction));
+  line("gravity_m_s2", format_vec3(simulation.gravity_m_s2));
+  line("thermal_every", fmt::format("{}", simulation.thermal_every));
+  line("neighbor_skin_m", format_number(simulation.neighbor_skin_m));
+  line("threads", fmt::format("{}", simulation.threads));
+
+  out += "\n[output]\n";
+  line("timeseries_every_s", format_number(scenario.output.timeseries_every_s));
+  line("snapshot_every_s", format_number(scenario.output.snapshot_every_s));
+
+  for (const MaterialSettings& material : scenario.materials) {
+    out += "\n[[material]]\n";
+    line("name", quote(material.name));
+    line("density_kg_m3", format_number(material.density_kg_m3));
+    line("shear_modulus_pa", format_number(material.shear_modulus_pa));
+    line("poisson_ratio", format_number(material.poisson_ratio));
+    line("conductivity_w_mk", format_number(material.conductivity_w_mk));
+    if (material.heat_capacity_table_k.empty()) {
+      line("heat_capacity_j_kgk", format_number(material.heat_capacity_j_kgk));
+    } else {
+      std::string rows;
+      for (const auto& [temperature_k, heat_capacity] : material.heat_capacity_table_k) {
+        if (!rows.empty())
+          rows += ", ";
+        rows += format_vec2(kelvin_to_celsius(temperature_k), heat_capacity);
+      }
+      line("heat_capacity_table", "[" + rows + "]");
+    }
+  }
+
+  for (const InteractionSettings& interaction : scenario.interactions) {
+    out += "\n[[interaction]]\n";
+    line("materials",
+         fmt::format("[{}, {}]", quote(interaction.material_a), quote(interaction.material_b)));
+    line("friction", format_number(interaction.friction));
+    line("restitution", format_number(interaction.restitution));
+    line("rolling_friction", format_number(interaction.rolling_friction));
+  }
+
+  for (const WallSettings& wall : scenario.walls) {
+    out += "\n[[wall]]\n";
+    if (wall.type == WallType::kPlane) {
+      line("type", quote("plane"));
+      line("point_m", format_vec3(wall.point_m));
+      line("normal", format_vec3(wall.normal));
+    } else {
+      line("type", quote("cylinder"));
+      line("center_m", format_vec2(wall.center_x_m, wall.center_y_m));
+      line("radius_m", format_number(wall.radius_m));
+    }
+    line("material", quote(wall.material));
+    if (wall.temperature_k)
+      line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
+  }
+
+  out += "\n[particles]\n";
+  if (const auto& generate = scenario.particles.generate) {
+    out += "\n[particles.generate]\n";
+    line("count", fmt::format("{}", generate->count));
+    line("diameter_m", format_number(generate->diameter_m));
+    line("material", quote(generate->material));
+    line("temperature_c", format_number(kelvin_to_celsius(generate->temperature_k)));
+    line("seed", fmt::format("{}", generate->seed));
+    const RegionSettings& region = generate->region;
+    if (region.type == RegionType::kCylinder) {
+      line("region", fmt::format("{{ type = \"cylinder\", center_m = {}, radius_m = {}, "
+                                 "z_min_m = {}, z_max_m = {} }}",
+                                 format_vec2(region.center_x_m, region.center_y_m),
+                                 format_number(region.radius_m), format_number(region.min_m.z),
+                                 format_number(region.max_m.z)));
+    } else {
+      line("region", fmt::format("{{ type = \"box\", min_m = {}, max_m = {} }}",
+                                 format_vec3(region.min_m), format_vec3(region.max_m)));
+    }
+  } else {
+    line("csv", quote(scenario.particles.csv.string()));
+  }
+  return out;
+}
+
+}  // namespace cryodrill

@@ -1,0 +1,42 @@
+// Scenario loading: TOML text -> checked Scenario, once.
+//
+// Every error is a ScenarioError whose message names the file, the line and the
+// key ("scenario.toml:12: material[0].density_kg_m3: must be > 0"). Unknown keys,
+// wrong types, out-of-range values, missing files and dangling material names
+// are errors. Overrides ("--set KEY=VALUE") are applied to the parsed document
+// before checking, so they are checked like any other value; KEY is a dotted
+// path, with a number selecting an element of an array of tables
+// ("material.0.conductivity_w_mk=6.2"), and VALUE is a TOML value.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cryodrill/scenario/settings.hpp"
+
+namespace cryodrill {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and checks a scenario file. Relative paths inside it are resolved
+// against the file's directory.
+Scenario load_scenario_file(const std::filesystem::path& path,
+                            const std::vector<std::string>& overrides = {});
+
+// The same for TOML text; `name` is used in messages, and relative paths are
+// resolved against `base_dir`.
+Scenario load_scenario_string(std::string_view text, const std::string& name,
+                              const std::filesystem::path& base_dir,
+                              const std::vector<std::string>& overrides = {});
+
+// The fully resolved scenario as TOML: every key, defaults included, in the
+// file's units (temperatures in degrees C). Loading it gives the same Scenario.
+std::string resolved_toml(const Scenario& scenario);
+
+}  // namespace cryodrill

@@ -1,0 +1,105 @@
+// Settings: one struct per scenario table, one field per key, default beside it.
+//
+// These are the checked, SI-converted contents of a scenario file (temperatures
+// are in K here, although the file gives them in degrees C). The loader in
+// scenario/scenario_loader.hpp fills them once; nothing else parses TOML.
+// docs/scenario.md documents every key.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cryodrill/math/vec3.hpp"
+
+namespace cryodrill {
+
+constexpr double kCelsiusToKelvin = 273.15;
+
+struct SimulationSettings {
+  double duration_s = 5.0;
+  double time_step_s = 0.0;        // 0: rayleigh_fraction x Rayleigh time of the smallest particle
+  double rayleigh_fraction = 0.2;  // (0, 1]
+  Vec3 gravity_m_s2 = {0.0, 0.0, -9.81};
+  int thermal_every = 0;         // mechanical steps per thermal update; 0: derived
+  double neighbor_skin_m = 0.0;  // Verlet skin; 0: 0.4 x smallest radius
+  int threads = 0;               // OpenMP threads; 0: the OpenMP default (CLI --threads wins)
+};
+
+struct OutputSettings {
+  double timeseries_every_s = 0.01;  // rows of timeseries.csv
+  double snapshot_every_s = 0.0;     // VTU snapshots; 0: only the final state
+};
+
+struct MaterialSettings {
+  std::string name;
+  double density_kg_m3 = 3000.0;
+  double shear_modulus_pa = 4.0e7;
+  double poisson_ratio = 0.25;
+  double conductivity_w_mk = 2.1;
+  double heat_capacity_j_kgk = 200.0;
+  // heat_capacity_table = [[T_c, c_j_kgk], ...] in the file; stored here in K.
+  std::vector<std::pair<double, double>> heat_capacity_table_k;
+};
+
+struct InteractionSettings {
+  std::string material_a;
+  std::string material_b;
+  double friction = 0.5;          // >= 0
+  double restitution = 0.5;       // (0, 1]
+  double rolling_friction = 0.0;  // >= 0, constant directional torque model
+};
+
+enum class WallType { kPlane, kCylinder };
+
+struct WallSettings {
+  WallType type = WallType::kPlane;
+  Vec3 point_m = {0.0, 0.0, 0.0};  // plane: a point on it
+  Vec3 normal = {0.0, 0.0, 1.0};   // plane: unit normal towards the particles (normalised at load)
+  double center_x_m = 0.0;         // cylinder: axis position (vertical axis)
+  double center_y_m = 0.0;
+  double radius_m = 0.035;  // cylinder: particles are kept inside
+  std::string material;
+  std::optional<double> temperature_k;  // omitted: adiabatic wall
+};
+
+enum class RegionType { kCylinder, kBox };
+
+struct RegionSettings {
+  RegionType type = RegionType::kCylinder;
+  double center_x_m = 0.0;  // cylinder
+  double center_y_m = 0.0;
+  double radius_m = 0.03;
+  Vec3 min_m = {0.0, 0.0,
+                0.0};  // box corners; cylinder uses min_m.z / max_m.z as z_min_m / z_max_m
+  Vec3 max_m = {0.0, 0.0, 0.05};
+};
+
+struct GenerateSettings {
+  int count = 0;
+  double diameter_m = 0.001;
+  std::string material;
+  double temperature_k = -196.0 + kCelsiusToKelvin;
+  std::uint64_t seed = 1;
+  RegionSettings region;
+};
+
+struct ParticleSourceSettings {
+  std::filesystem::path csv;  // absolute after loading (relative to the scenario file)
+  std::optional<GenerateSettings> generate;  // exactly one of csv / generate
+};
+
+struct Scenario {
+  SimulationSettings simulation;
+  OutputSettings output;
+  std::vector<MaterialSettings> materials;
+  std::vector<InteractionSettings> interactions;
+  std::vector<WallSettings> walls;
+  ParticleSourceSettings particles;
+  std::filesystem::path source;  // the scenario file ("<built-in>" for strings)
+};
+
+}  // namespace cryodrill

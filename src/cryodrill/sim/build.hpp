@@ -1,0 +1,19 @@
+// From a checked Scenario to a ready Simulation: the material and pair tables,
+// the walls, and the particles (read from CSV or inserted at random).
+#pragma once
+
+#include "cryodrill/scenario/settings.hpp"
+#include "cryodrill/sim/simulation.hpp"
+
+namespace cryodrill {
+
+MaterialTable build_material_table(const Scenario& scenario);
+std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& materials);
+ParticleStore build_particles(const Scenario& scenario, const MaterialTable& materials);
+SimulationConfig simulation_config(const Scenario& scenario);
+
+// All of the above. Throws std::runtime_error (with the file and line for CSV
+// problems) when the particles cannot be made.
+Simulation build_simulation(const Scenario& scenario);
+
+}  // namespace cryodrill

@@ -1,0 +1,329 @@
+#include "cryodrill/sim/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "cryodrill/contact/hertz_mindlin.hpp"
+#include "cryodrill/parallel.hpp"
+#include "cryodrill/thermal/contact_conduction.hpp"
+
+namespace cryodrill {
+
+double rayleigh_time(double radius_m, double density_kg_m3, double shear_modulus_pa,
+                     double poisson_ratio) {
+  return std::numbers::pi * radius_m * std::sqrt(density_kg_m3 / shear_modulus_pa) /
+         (0.1631 * poisson_ratio + 0.8766);
+}
+
+namespace {
+
+// Accumulates wall-clock time of one stage into its slot.
+class StageTimer {
+ public:
+  explicit StageTimer(double& slot) : slot_(slot), start_(omp_get_wtime()) {}
+  ~StageTimer() { slot_ += omp_get_wtime() - start_; }
+
+ private:
+  double& slot_;
+  double start_;
+};
+
+}  // namespace
+
+Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
+                       const SimulationConfig& config)
+    : materials_(std::move(materials)),
+      particles_(std::move(particles)),
+      walls_(std::move(walls)),
+      gravity_(config.gravity_m_s2),
+      fixed_thermal_every_(config.thermal_every) {
+  const std::size_t n = particles_.size();
+  if (n == 0)
+    throw std::invalid_argument("a simulation needs at least one particle");
+
+  // Time step: given, or a fraction of the smallest Rayleigh time.
+  double min_radius = std::numeric_limits<double>::max();
+  double rayleigh = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Material& m = materials_[particles_.material[i]];
+    min_radius = std::min(min_radius, particles_.radius[i]);
+    rayleigh = std::min(rayleigh, rayleigh_time(particles_.radius[i], m.density_kg_m3,
+                                                m.shear_modulus_pa, m.poisson_ratio));
+  }
+  time_step_ = config.time_step_s > 0.0 ? config.time_step_s : config.rayleigh_fraction * rayleigh;
+  skin_ = config.neighbor_skin_m > 0.0 ? config.neighbor_skin_m : 0.4 * min_radius;
+
+  wall_tangential_.assign(n * walls_.size(), Vec3{});
+  wall_conductance_.assign(n * walls_.size(), 0.0);
+  conductance_sum_.assign(n, 0.0);
+  wall_heat_flow_.assign(n, 0.0);
+
+  // Forces at t = 0, needed by the first half kick, and the first heat interval.
+  neighbors_.build(particles_, skin_);
+  compute_contacts();
+  update_heat(0.0);
+}
+
+void Simulation::step() {
+  const double dt = time_step_;
+  {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kKickDrift)]);
+    kick(0.5 * dt);
+    drift(dt);
+  }
+  {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kNeighbors)]);
+    update_neighbors();
+  }
+  {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kContacts)]);
+    compute_contacts();
+  }
+  {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kKick)]);
+    kick(0.5 * dt);
+  }
+  ++step_count_;
+  time_ = static_cast<double>(step_count_) * dt;
+  if (++steps_since_heat_ >= thermal_every_) {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kHeat)]);
+    update_heat(steps_since_heat_ * dt);
+  }
+}
+
+void Simulation::run_until(double t_s) {
+  while (time_ < t_s)
+    step();
+}
+
+void Simulation::kick(double half_dt) {
+  const std::size_t n = particles_.size();
+  ParticleStore& p = particles_;
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
+  }
+}
+
+void Simulation::drift(double dt) {
+  const std::size_t n = particles_.size();
+  ParticleStore& p = particles_;
+#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i)
+    p.position[i] += dt * p.velocity[i];
+}
+
+void Simulation::update_neighbors() {
+  if (neighbors_.needs_rebuild(particles_))
+    neighbors_.build(particles_, skin_);
+}
+
+void Simulation::compute_contacts() {
+  const std::size_t n = particles_.size();
+  const std::size_t wall_count = walls_.size();
+  ParticleStore& p = particles_;
+  const double dt = time_step_;
+
+#pragma omp parallel if (n >= kParallelMinParticles)
+  {
+    // Accumulators start from gravity.
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      p.force[i] = p.mass[i] * gravity_;
+      p.torque[i] = Vec3{};
+    }
+
+    // Particle-particle contacts, each pair once (even slabs, then odd slabs).
+    neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+      const Vec3 delta = p.position[i] - p.position[j];
+      const double distance2 = norm2(delta);
+      const double radius_sum = p.radius[i] + p.radius[j];
+      if (distance2 >= radius_sum * radius_sum) {
+        neighbors_.tangential[pair] = Vec3{};
+        neighbors_.conductance[pair] = 0.0;
+        return;
+      }
+      const double distance = std::sqrt(distance2);
+      ContactKinematics c;
+      c.normal = (1.0 / distance) * delta;
+      c.overlap = radius_sum - distance;
+      // Lever arms from each centre to the contact point (the middle of the overlap).
+      const double arm_i = p.radius[i] - 0.5 * c.overlap;
+      const double arm_j = p.radius[j] - 0.5 * c.overlap;
+      c.relative_velocity =
+          p.velocity[i] - p.velocity[j] -
+          cross(arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j], c.normal);
+      c.relative_angular_velocity = p.angular_velocity[i] - p.angular_velocity[j];
+      c.effective_radius = p.radius[i] * p.radius[j] / radius_sum;
+      c.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+      const PairConstants& pair_constants = materials_.pair(p.material[i], p.material[j]);
+      const ContactResult r = hertz_mindlin(c, pair_constants, neighbors_.tangential[pair], dt);
+      neighbors_.tangential[pair] = r.tangential_displacement;
+      neighbors_.conductance[pair] =
+          contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius);
+      // Torque of the tangential force about each centre: (contact - x) x F.
+      const Vec3 moment = cross(c.normal, r.tangential_force);
+      p.force[i] += r.force;
+      p.force[j] -= r.force;
+      p.torque[i] += r.rolling_torque - arm_i * moment;
+      p.torque[j] -= r.rolling_torque + arm_j * moment;
+    });
+
+    // Particle-wall contacts: each particle writes only itself.
+    if (wall_count > 0) {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t w = 0; w < wall_count; ++w) {
+          const Wall& wall = walls_[w];
+          const std::size_t slot = i * wall_count + w;
+          const WallTouch t = touch(wall, p.position[i], p.radius[i]);
+          if (t.overlap <= 0.0) {
+            wall_tangential_[slot] = Vec3{};
+            wall_conductance_[slot] = 0.0;
+            continue;
+          }
+          ContactKinematics c;
+          c.normal = t.normal;
+          c.overlap = t.overlap;
+          const double arm = p.radius[i] - t.overlap;
+          c.relative_velocity =
+              p.velocity[i] - wall.velocity - cross(arm * p.angular_velocity[i], c.normal);
+          c.relative_angular_velocity = p.angular_velocity[i];
+          c.effective_radius = p.radius[i];
+          c.effective_mass = p.mass[i];
+          const PairConstants& pair_constants = materials_.pair(p.material[i], wall.material);
+          const ContactResult r = hertz_mindlin(c, pair_constants, wall_tangential_[slot], dt);
+          wall_tangential_[slot] = r.tangential_displacement;
+          wall_conductance_[slot] =
+              wall.temperature
+                  ? contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius)
+                  : 0.0;
+          p.force[i] += r.force;
+          p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
+        }
+      }
+    }
+  }
+}
+
+void Simulation::update_heat(double dt_heat) {
+  const std::size_t n = particles_.size();
+  const std::size_t wall_count = walls_.size();
+  ParticleStore& p = particles_;
+  double min_time_constant = std::numeric_limits<double>::max();
+  double wall_heat_w = 0.0;
+
+#pragma omp parallel if (n >= kParallelMinParticles)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      p.heat_flow[i] = 0.0;
+      conductance_sum_[i] = 0.0;
+      wall_heat_flow_[i] = 0.0;
+    }
+
+    // Particle-particle conduction (eq. 1), on the contact radii of this step.
+    neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+      const double h = neighbors_.conductance[pair];
+      if (h == 0.0)
+        return;
+      const double q = contact_heat_flow(h, p.temperature[i], p.temperature[j]);
+      p.heat_flow[i] += q;
+      p.heat_flow[j] -= q;
+      conductance_sum_[i] += h;
+      conductance_sum_[j] += h;
+    });
+
+    // Particle-wall conduction (eq. 2) to walls held at a temperature.
+    if (wall_count > 0) {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t w = 0; w < wall_count; ++w) {
+          const double h = wall_conductance_[i * wall_count + w];
+          if (h == 0.0)
+            continue;
+          const double q = contact_heat_flow(h, p.temperature[i], *walls_[w].temperature);
+          p.heat_flow[i] += q;
+          wall_heat_flow_[i] += q;
+          conductance_sum_[i] += h;
+        }
+      }
+    }
+
+    // Explicit update of every temperature, and the shortest thermal time
+    // constant m c / sum H for the next interval (min is exact in any order).
+#pragma omp for schedule(static) reduction(min : min_time_constant)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double heat_capacity =
+          p.mass[i] * materials_[p.material[i]].heat_capacity.at(p.temperature[i]);
+      p.temperature[i] += dt_heat * p.heat_flow[i] / heat_capacity;
+      if (conductance_sum_[i] > 0.0)
+        min_time_constant = std::min(min_time_constant, heat_capacity / conductance_sum_[i]);
+    }
+  }
+
+  // Heat from the walls, summed in particle order.
+  for (std::size_t i = 0; i < n && wall_count > 0; ++i)
+    wall_heat_w += wall_heat_flow_[i];
+  wall_heat_j_ += dt_heat * wall_heat_w;
+
+  // The next interval: set by the scenario, or derived from the bound.
+  steps_since_heat_ = 0;
+  if (fixed_thermal_every_ > 0) {
+    thermal_every_ = fixed_thermal_every_;
+  } else {
+    const double steps = kThermalFraction * min_time_constant / time_step_;
+    thermal_every_ =
+        steps >= kMaxThermalEvery ? kMaxThermalEvery : std::max(1, static_cast<int>(steps));
+  }
+}
+
+Diagnostics Simulation::diagnostics() const {
+  const ParticleStore& p = particles_;
+  Diagnostics d;
+  d.time_s = time_;
+  d.max_temperature_k = -std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double inertia = 1.0 / p.inv_inertia[i];
+    d.kinetic_energy_j +=
+        0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * inertia * norm2(p.angular_velocity[i]);
+    d.mean_temperature_k += p.temperature[i];
+    d.max_temperature_k = std::max(d.max_temperature_k, p.temperature[i]);
+    d.heat_content_j +=
+        p.mass[i] * materials_[p.material[i]].heat_capacity.at(p.temperature[i]) * p.temperature[i];
+  }
+  d.mean_temperature_k /= static_cast<double>(p.size());
+  for (double h : neighbors_.conductance)
+    d.contacts += h > 0.0 ? 1 : 0;
+  for (std::size_t s = 0; s < wall_tangential_.size(); ++s) {
+    const std::size_t i = s / walls_.size(), w = s % walls_.size();
+    d.contacts += touch(walls_[w], p.position[i], p.radius[i]).overlap > 0.0 ? 1 : 0;
+  }
+  return d;
+}
+
+std::uint64_t Simulation::state_hash() const {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](const void* data, std::size_t bytes) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) {
+      hash ^= b[k];
+      hash *= 1099511628211ull;
+    }
+  };
+  const ParticleStore& p = particles_;
+  mix(p.position.data(), p.position.size() * sizeof(Vec3));
+  mix(p.velocity.data(), p.velocity.size() * sizeof(Vec3));
+  mix(p.angular_velocity.data(), p.angular_velocity.size() * sizeof(Vec3));
+  mix(p.temperature.data(), p.temperature.size() * sizeof(double));
+  return hash;
+}
+
+}  // namespace cryodrill

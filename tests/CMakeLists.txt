@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary; every tests/<folder>/<name>_test.cpp mirrors src/cryodrill/<folder>/<name>.
+file(GLOB_RECURSE CRYODRILL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(cryodrill_tests ${CRYODRILL_TEST_SOURCES})
+target_include_directories(cryodrill_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cryodrill_tests PRIVATE cryodrill GTest::gtest GTest::gtest_main)
+target_compile_definitions(cryodrill_tests PRIVATE
+                           CRYODRILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           CRYODRILL_CLI="$<TARGET_FILE:cryodrill_cli>")
+add_dependencies(cryodrill_tests cryodrill_cli)
+gtest_discover_tests(cryodrill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
