@@ -232,12 +232,15 @@ void print_bed_state(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   double max_speed = 0.0, min_z = std::numeric_limits<double>::max(), max_top = -min_z;
   double max_axis_distance = 0.0, min_t = min_z, max_t = -min_z;
-  std::size_t non_finite = 0;
+  std::size_t non_finite = 0, fastest = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& x = p.position[i];
     if (!std::isfinite(x.x + x.y + x.z + norm2(p.velocity[i]) + p.temperature[i]))
       ++non_finite;
-    max_speed = std::max(max_speed, norm(p.velocity[i]));
+    if (norm(p.velocity[i]) > max_speed) {
+      max_speed = norm(p.velocity[i]);
+      fastest = i;
+    }
     min_z = std::min(min_z, x.z - p.radius[i]);
     max_top = std::max(max_top, x.z + p.radius[i]);
     max_axis_distance = std::max(max_axis_distance, std::hypot(x.x, x.y) + p.radius[i]);
@@ -248,9 +251,11 @@ void print_bed_state(const Simulation& sim) {
   fmt::print(
       "bed time_s={:.6f} max_speed_m_s={:.4e} lowest_bottom_m={:.4e} top_m={:.5f} "
       "max_outer_radius_m={:.5f} mean_t_k={:.4f} min_t_k={:.4f} max_t_k={:.4f} "
-      "wall_heat_j={:.4e} non_finite={}\n",
+      "wall_heat_j={:.4e} non_finite={} fastest_z_m={:.5f} fastest_axis_distance_m={:.5f} "
+      "fastest_spin_rad_s={:.4e}\n",
       d.time_s, max_speed, min_z, max_top, max_axis_distance, d.mean_temperature_k, min_t, max_t,
-      sim.wall_heat_j(), non_finite);
+      sim.wall_heat_j(), non_finite, p.position[fastest].z,
+      std::hypot(p.position[fastest].x, p.position[fastest].y), norm(p.angular_velocity[fastest]));
 }
 
 // Peak resident set size of this process, MiB (ru_maxrss is in KiB on Linux).

@@ -2,7 +2,8 @@
 // friction on an incrementally accumulated tangential spring, and an optional
 // constant-directional-torque rolling resistance. A pure function: it takes the
 // two bodies' relative kinematics and the pair's constants and returns forces;
-// the caller owns the contact history and applies the results.
+// the caller owns the contact history and applies the results. Inline, so the
+// pair loop compiles into one kernel.
 //
 // References: Hertz (1882); Mindlin & Deresiewicz (1953); damping after Tsuji,
 // Tanaka & Ishida (1992), Powder Technol. 71:239, doi:10.1016/0032-5910(92)88030-L,
@@ -10,6 +11,9 @@
 // Physica A 269:536, doi:10.1016/S0378-4371(99)00183-1 (model "A" in Ai et al. 2011).
 // docs/model.md states every equation and convention.
 #pragma once
+
+#include <algorithm>
+#include <cmath>
 
 #include "cryodrill/materials/material_table.hpp"
 #include "cryodrill/math/vec3.hpp"
@@ -35,11 +39,81 @@ struct ContactResult {
   double contact_radius = 0.0;        // m, a = sqrt(R* overlap) = (3 F_el R* / (4 E*))^(1/3)
 };
 
+// 2 sqrt(5/6): the Tsuji damping prefactor for Hertz contacts.
+inline constexpr double kDampingPrefactor = 1.8257418583505538;
+
 // Evaluates the law for one contact over one time step `dt_s`. `tangential_displacement`
 // is the stored history from the previous step (zero for a new contact); it is
 // rotated into the current tangent plane, advanced by the tangential relative
 // velocity, and truncated so the spring and damper stay within mu |F_n|.
-ContactResult hertz_mindlin(const ContactKinematics& contact, const PairConstants& pair,
-                            const Vec3& tangential_displacement, double dt_s);
+inline ContactResult hertz_mindlin(const ContactKinematics& contact, const PairConstants& pair,
+                                   const Vec3& tangential_displacement, double dt_s) {
+  ContactResult out;
+  const Vec3& n = contact.normal;
+  const double overlap = contact.overlap;
+
+  // Contact radius and stiffnesses: a = sqrt(R* d), S_n = 2 E* a, S_t = 8 G* a.
+  const double a = std::sqrt(contact.effective_radius * overlap);
+  const double normal_stiffness = 2.0 * pair.effective_youngs_pa * a;
+  const double tangential_stiffness = 8.0 * pair.effective_shear_pa * a;
+  out.contact_radius = a;
+
+  // Normal force: Hertz spring F = 4/3 E* a d plus a dashpot that opposes the
+  // normal relative velocity (beta <= 0, so the coefficient is >= 0). The total
+  // is not clipped at zero: clipping would change the restitution.
+  const double normal_speed = dot(contact.relative_velocity, n);
+  const double normal_damping =
+      -kDampingPrefactor * pair.damping_beta * std::sqrt(normal_stiffness * contact.effective_mass);
+  out.normal_elastic_force = 4.0 / 3.0 * pair.effective_youngs_pa * a * overlap;
+  const double normal_force = out.normal_elastic_force - normal_damping * normal_speed;
+
+  // Tangential history: rotate the stored spring into the current tangent plane
+  // (keeping its length), then add this step's tangential displacement.
+  const Vec3 tangential_velocity = contact.relative_velocity - normal_speed * n;
+  Vec3 spring = tangential_displacement;
+  const double old_length2 = norm2(spring);
+  if (old_length2 > 0.0) {
+    spring -= dot(spring, n) * n;
+    const double new_length2 = norm2(spring);
+    if (new_length2 > 0.0)
+      spring *= std::sqrt(old_length2 / new_length2);
+  }
+  spring += tangential_velocity * dt_s;
+
+  // Tangential force: spring plus dashpot, capped by Coulomb friction. When
+  // sliding, the spring is truncated so spring + dashpot equals the cap.
+  const double tangential_damping = -kDampingPrefactor * pair.damping_beta *
+                                    std::sqrt(tangential_stiffness * contact.effective_mass);
+  Vec3 tangential_force = -tangential_stiffness * spring - tangential_damping * tangential_velocity;
+  const double friction_cap = pair.friction * std::max(normal_force, 0.0);
+  const double tangential_magnitude2 = norm2(tangential_force);
+  if (tangential_magnitude2 > friction_cap * friction_cap) {
+    const double scale =
+        tangential_magnitude2 > 0.0 ? friction_cap / std::sqrt(tangential_magnitude2) : 0.0;
+    tangential_force *= scale;
+    spring = tangential_stiffness > 0.0
+                 ? -1.0 / tangential_stiffness *
+                       (tangential_force + tangential_damping * tangential_velocity)
+                 : Vec3{};
+  }
+  out.tangential_displacement = spring;
+  out.tangential_force = tangential_force;
+  out.force = normal_force * n + tangential_force;
+
+  // Rolling resistance (constant directional torque): |M_r| = mu_r R* F_el,
+  // opposing the relative rolling rotation (the part of omega_i - omega_j
+  // perpendicular to the normal; twisting is not resisted).
+  if (pair.rolling_friction > 0.0) {
+    const Vec3& spin = contact.relative_angular_velocity;
+    const Vec3 rolling = spin - dot(spin, n) * n;
+    const double rolling2 = norm2(rolling);
+    if (rolling2 > 0.0) {
+      const double magnitude =
+          pair.rolling_friction * contact.effective_radius * out.normal_elastic_force;
+      out.rolling_torque = -(magnitude / std::sqrt(rolling2)) * rolling;
+    }
+  }
+  return out;
+}
 
 }  // namespace cryodrill

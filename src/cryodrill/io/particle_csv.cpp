@@ -6,6 +6,8 @@
 // material names holding a comma, quote or line break are refused when writing.
 #include "cryodrill/io/particle_csv.hpp"
 
+#include "cryodrill/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -201,33 +203,6 @@ ParticleRow parse_row(const std::filesystem::path& path, int line,
   return row;
 }
 
-// Writes `contents` to a temporary file beside `path`, then renames it over
-// `path`, so that readers see either the old file or the whole new one.
-void write_atomically(const std::filesystem::path& path, std::string_view contents) {
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw CsvError(fmt::format("{}: cannot open for writing", temporary.string()));
-    }
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw CsvError(fmt::format("{}: write failed", temporary.string()));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw CsvError(fmt::format("{}: cannot replace: {}", path.string(), error.message()));
-  }
-}
-
 }  // namespace
 
 std::vector<ParticleRow> read_particle_csv(const std::filesystem::path& path) {
@@ -290,7 +265,7 @@ void write_particle_csv(const std::filesystem::path& path, const ParticleStore& 
                    particles.temperature[i] - kCelsiusToKelvin, material, v.x, v.y, v.z, w.x, w.y,
                    w.z);
   }
-  write_atomically(path, std::string_view(out.data(), out.size()));
+  write_file_atomically(path, std::string_view(out.data(), out.size()));
 }
 
 }  // namespace cryodrill

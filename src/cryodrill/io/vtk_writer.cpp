@@ -3,6 +3,8 @@
 // never sees half a file. Doubles are written in their shortest exact form.
 #include "cryodrill/io/vtk_writer.hpp"
 
+#include "cryodrill/io/atomic_file.hpp"
+
 #include <fstream>
 #include <stdexcept>
 #include <string_view>
@@ -18,31 +20,6 @@ namespace cryodrill {
 namespace {
 
 using Buffer = fmt::memory_buffer;
-
-void write_atomically(const std::filesystem::path& path, std::string_view contents) {
-  std::filesystem::path temporary = path;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw std::runtime_error(fmt::format("{}: cannot open for writing", temporary.string()));
-    }
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw std::runtime_error(fmt::format("{}: write failed", temporary.string()));
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(fmt::format("{}: cannot replace: {}", path.string(), error.message()));
-  }
-}
 
 // Escapes the characters that may not appear raw in an XML attribute.
 std::string xml_attribute(std::string_view text) {
@@ -147,7 +124,7 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleStore&
                  "  </UnstructuredGrid>\n"
                  "</VTKFile>\n");
 
-  write_atomically(path, std::string_view(out.data(), out.size()));
+  write_file_atomically(path, std::string_view(out.data(), out.size()));
 }
 
 void PvdSeries::add(double time_s, const std::string& file) {
@@ -167,7 +144,7 @@ void PvdSeries::add(double time_s, const std::string& file) {
   fmt::format_to(std::back_inserter(out),
                  "  </Collection>\n"
                  "</VTKFile>\n");
-  write_atomically(path_, std::string_view(out.data(), out.size()));
+  write_file_atomically(path_, std::string_view(out.data(), out.size()));
 }
 
 }  // namespace cryodrill

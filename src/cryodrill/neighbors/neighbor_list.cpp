@@ -116,7 +116,8 @@ bool NeighborList::needs_rebuild(const ParticleStore& particles) const {
   return moved;
 }
 
-void NeighborList::build(const ParticleStore& particles, double skin_m) {
+void NeighborList::build(const ParticleStore& particles, double skin_m,
+                         const std::vector<std::uint32_t>* previous_index) {
   const std::size_t n = particles.size();
   skin_ = skin_m;
   ++build_count_;
@@ -230,9 +231,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m) {
   }
 
   // Carry the tangential history over: an old pair sat in the row of i or of
-  // j; from j's row its spring is seen from the other side (negated).
-  if (old_row_start.size() != n + 1)
-    return;
+  // j (in their old indices); from j's row its spring is seen from the other
+  // side (negated).
+  if (old_row_start.size() != n + 1) return;
+  auto old_index = [&](std::uint32_t k) { return previous_index ? (*previous_index)[k] : k; };
   auto find = [&](std::uint32_t row, std::uint32_t other) -> std::int64_t {
     auto begin = old_partner.begin() + old_row_start[row];
     auto end = old_partner.begin() + old_row_start[row + 1];
@@ -241,11 +243,12 @@ void NeighborList::build(const ParticleStore& particles, double skin_m) {
   };
 #pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
   for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t oi = old_index(static_cast<std::uint32_t>(i));
     for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p) {
-      const std::uint32_t j = partner_[p];
-      if (std::int64_t q = find(static_cast<std::uint32_t>(i), j); q >= 0) {
+      const std::uint32_t oj = old_index(partner_[p]);
+      if (std::int64_t q = find(oi, oj); q >= 0) {
         tangential[p] = old_tangential[q];
-      } else if (std::int64_t r = find(j, static_cast<std::uint32_t>(i)); r >= 0) {
+      } else if (std::int64_t r = find(oj, oi); r >= 0) {
         tangential[p] = -old_tangential[r];
       }
     }

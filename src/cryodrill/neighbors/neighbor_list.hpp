@@ -33,8 +33,11 @@ struct ParticleStore;
 class NeighborList {
  public:
   // Builds the list for the current positions, carrying over the tangential
-  // history of every pair that was already listed.
-  void build(const ParticleStore& particles, double skin_m);
+  // history of every pair that was already listed. If the particles were
+  // reordered since the last build, `previous_index[k]` is the index that
+  // particle k had then.
+  void build(const ParticleStore& particles, double skin_m,
+             const std::vector<std::uint32_t>* previous_index = nullptr);
 
   // True when some particle has moved more than skin/2 since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cryodrill/contact/hertz_mindlin.hpp"
+#include "cryodrill/neighbors/spatial_order.hpp"
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/thermal/contact_conduction.hpp"
 
@@ -53,6 +54,7 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   for (std::size_t i = 0; i < n; ++i) {
     const Material& m = materials_[particles_.material[i]];
     min_radius = std::min(min_radius, particles_.radius[i]);
+    max_radius_ = std::max(max_radius_, particles_.radius[i]);
     rayleigh = std::min(rayleigh, rayleigh_time(particles_.radius[i], m.density_kg_m3,
                                                 m.shear_modulus_pa, m.poisson_ratio));
   }

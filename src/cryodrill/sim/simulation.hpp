@@ -64,6 +64,8 @@ class Simulation {
   int thermal_every() const { return thermal_every_; }
 
   const MaterialTable& materials() const { return materials_; }
+  // The particle store. Beds of kReorderMinParticles or more are sorted in
+  // space at every neighbour rebuild, so indices change: use ParticleStore::id.
   const ParticleStore& particles() const { return particles_; }
   ParticleStore& mutable_particles() { return particles_; }
   const std::vector<Wall>& walls() const { return walls_; }
@@ -99,6 +101,7 @@ class Simulation {
   Vec3 gravity_;
   double time_step_ = 0.0;
   double skin_ = 0.0;
+  double max_radius_ = 0.0;      // m, of any particle
   int fixed_thermal_every_ = 0;  // from the config; 0: derived
   int thermal_every_ = 1;        // the current N
   int steps_since_heat_ = 0;
@@ -117,6 +120,8 @@ double rayleigh_time(double radius_m, double density_kg_m3, double shear_modulus
 // The heat-update interval the stability bound gives: the largest N with
 // N dt <= kThermalFraction x min_i m_i c_i / sum_j H_ij, clamped to [1, kMaxThermalEvery].
 constexpr double kThermalFraction = 0.01;
+// Below this many particles the store is never reordered (nothing to gain).
+constexpr std::size_t kReorderMinParticles = 2048;
 constexpr int kMaxThermalEvery = 1000;
 
 }  // namespace cryodrill

@@ -1,0 +1,129 @@
+// The command line end to end: a small run writes its run directory, and bad
+// input exits non-zero with a message that names the key and the line.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = 0;
+  std::string output;  // stdout and stderr together
+};
+
+Result cli(const std::string& arguments) {
+  const std::string command = std::string(CRYODRILL_CLI) + " " + arguments + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  r.status = pclose(pipe);
+  return r;
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("cryodrill_cli_test_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* kSmallBed = R"(
+[simulation]
+duration_s = 0.002
+
+[output]
+timeseries_every_s = 0.0005
+snapshot_every_s = 0.001
+
+[[material]]
+name = "soil"
+
+[[material]]
+name = "steel"
+shear_modulus_pa = 8.0e10
+density_kg_m3 = 7850.0
+
+[[interaction]]
+materials = ["soil", "soil"]
+
+[[interaction]]
+materials = ["soil", "steel"]
+
+[[wall]]
+type = "plane"
+material = "steel"
+temperature_c = -196.0
+
+[particles.generate]
+count = 200
+diameter_m = 0.001
+material = "soil"
+temperature_c = -50.0
+region = { type = "cylinder", center_m = [0.0, 0.0], radius_m = 0.005, z_min_m = 0.0, z_max_m = 0.01 }
+)";
+
+TEST(Cli, RunWritesTheRunDirectory) {
+  const fs::path dir = scratch("run");
+  write(dir / "bed.toml", kSmallBed);
+  const Result r = cli("run " + (dir / "bed.toml").string() + " -o " + (dir / "out").string() +
+                       " --threads 2 --set output.timeseries_every_s=0.001");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* file : {"scenario.resolved.toml", "timeseries.csv", "particles_final.csv",
+                           "particles.pvd"})
+    EXPECT_TRUE(fs::exists(dir / "out" / file)) << file;
+  // --set took effect: rows at 0, 1 and 2 ms.
+  const std::string series = read(dir / "out" / "timeseries.csv");
+  EXPECT_EQ(series.rfind("time_s,kinetic_energy_j,mean_temperature_c,max_temperature_c,contacts", 0), 0u);
+  EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 4);
+  // The resolved scenario records the override and is itself a valid scenario.
+  EXPECT_NE(read(dir / "out" / "scenario.resolved.toml").find("timeseries_every_s = 0.001"),
+            std::string::npos);
+  EXPECT_EQ(cli("check " + (dir / "out" / "scenario.resolved.toml").string()).status, 0);
+  // particles_final.csv: header plus one row per particle.
+  const std::string final_csv = read(dir / "out" / "particles_final.csv");
+  EXPECT_EQ(std::count(final_csv.begin(), final_csv.end(), '\n'), 201);
+}
+
+TEST(Cli, BadInputExitsNonZeroNamingKeyAndLine) {
+  const fs::path dir = scratch("bad");
+  std::string text = kSmallBed;
+  text.replace(text.find("duration_s = 0.002"), 18, "duration_s = -1.0");
+  write(dir / "negative.toml", text);
+  Result r = cli("check " + (dir / "negative.toml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("negative.toml:3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("duration_s"), std::string::npos) << r.output;
+
+  text = kSmallBed;
+  text.replace(text.find("[output]"), 8, "[output]\nsnapshot_every = 1.0");
+  write(dir / "unknown.toml", text);
+  r = cli("check " + (dir / "unknown.toml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("snapshot_every"), std::string::npos) << r.output;
+
+  r = cli("run " + (dir / "unknown.toml").string() + " --set simulation.duration_s=\\\"x\\\"");
+  EXPECT_NE(r.status, 0);
+
+  r = cli("check " + (dir / "missing.toml").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("missing.toml"), std::string::npos) << r.output;
+}
+
+}  // namespace
