@@ -82,8 +82,8 @@ inline ContactResult hertz_mindlin(const ContactKinematics& contact, const PairC
 
   // Tangential force: spring plus dashpot, capped by Coulomb friction. When
   // sliding, the spring is truncated so spring + dashpot equals the cap.
-  const double tangential_damping = -kDampingPrefactor * pair.damping_beta *
-                                    std::sqrt(tangential_stiffness * contact.effective_mass);
+  // gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*) = gamma_n sqrt(S_t/S_n).
+  const double tangential_damping = normal_damping * pair.stiffness_ratio_sqrt;
   Vec3 tangential_force = -tangential_stiffness * spring - tangential_damping * tangential_velocity;
   const double friction_cap = pair.friction * std::max(normal_force, 0.0);
   const double tangential_magnitude2 = norm2(tangential_force);

@@ -63,6 +63,7 @@ void MaterialTable::set_pair(int a, int b, const PairProperties& properties) {
   PairConstants c;
   c.effective_youngs_pa = effective_youngs_modulus(ma, mb);
   c.effective_shear_pa = effective_shear_modulus(ma, mb);
+  c.stiffness_ratio_sqrt = std::sqrt(4.0 * c.effective_shear_pa / c.effective_youngs_pa);
   c.friction = properties.friction;
   c.damping_beta = damping_beta_from_restitution(properties.restitution);
   c.rolling_friction = properties.rolling_friction;

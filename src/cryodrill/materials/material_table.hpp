@@ -38,13 +38,14 @@ struct PairProperties {
 
 // Everything the contact and heat laws need about a pair of materials.
 struct PairConstants {
-  double effective_youngs_pa = 0.0;  // E* = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j)
-  double effective_shear_pa = 0.0;   // G* = 1/(2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j)
-  double friction = 0.0;             // Coulomb coefficient mu
-  double damping_beta = 0.0;         // ln e / sqrt(ln^2 e + pi^2), <= 0
-  double rolling_friction = 0.0;     // dimensionless mu_r of the constant-torque model
-  double conductivity_w_mk = 0.0;    // harmonic mean 2 k_i k_j / (k_i + k_j)
-  bool declared = false;             // an [[interaction]] exists for this pair
+  double effective_youngs_pa = 0.0;   // E* = 1/((1-nu_i^2)/E_i + (1-nu_j^2)/E_j)
+  double effective_shear_pa = 0.0;    // G* = 1/(2(2-nu_i)(1+nu_i)/E_i + 2(2-nu_j)(1+nu_j)/E_j)
+  double stiffness_ratio_sqrt = 0.0;  // sqrt(S_t/S_n) = sqrt(4 G*/E*), for the tangential damper
+  double friction = 0.0;              // Coulomb coefficient mu
+  double damping_beta = 0.0;          // ln e / sqrt(ln^2 e + pi^2), <= 0
+  double rolling_friction = 0.0;      // dimensionless mu_r of the constant-torque model
+  double conductivity_w_mk = 0.0;     // harmonic mean 2 k_i k_j / (k_i + k_j)
+  bool declared = false;              // an [[interaction]] exists for this pair
 };
 
 class MaterialTable {

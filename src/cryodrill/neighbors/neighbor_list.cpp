@@ -233,7 +233,8 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   // Carry the tangential history over: an old pair sat in the row of i or of
   // j (in their old indices); from j's row its spring is seen from the other
   // side (negated).
-  if (old_row_start.size() != n + 1) return;
+  if (old_row_start.size() != n + 1)
+    return;
   auto old_index = [&](std::uint32_t k) { return previous_index ? (*previous_index)[k] : k; };
   auto find = [&](std::uint32_t row, std::uint32_t other) -> std::int64_t {
     auto begin = old_partner.begin() + old_row_start[row];
@@ -253,6 +254,23 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
       }
     }
   }
+}
+
+NeighborList::Snapshot NeighborList::snapshot() const {
+  return {row_start_, partner_,    slab_start_, slab_particles_, position_at_build_,
+          tangential, conductance, skin_,       build_count_};
+}
+
+void NeighborList::restore(Snapshot snapshot) {
+  row_start_ = std::move(snapshot.row_start);
+  partner_ = std::move(snapshot.partner);
+  slab_start_ = std::move(snapshot.slab_start);
+  slab_particles_ = std::move(snapshot.slab_particles);
+  position_at_build_ = std::move(snapshot.position_at_build);
+  tangential = std::move(snapshot.tangential);
+  conductance = std::move(snapshot.conductance);
+  skin_ = snapshot.skin;
+  build_count_ = snapshot.build_count;
 }
 
 }  // namespace cryodrill

@@ -52,6 +52,18 @@ class NeighborList {
   template <class Visit>
   void for_each_pair(Visit&& visit) const;
 
+  // The complete list, for checkpoints: restoring a snapshot gives the same
+  // pairs in the same order, so a restarted run sums in the same order.
+  struct Snapshot {
+    std::vector<std::uint32_t> row_start, partner, slab_start, slab_particles;
+    std::vector<Vec3> position_at_build, tangential;
+    std::vector<double> conductance;
+    double skin = 0.0;
+    std::uint64_t build_count = 0;
+  };
+  Snapshot snapshot() const;
+  void restore(Snapshot snapshot);
+
   // Per-pair contact state, indexed by pair_index, written by the contact stage.
   std::vector<Vec3> tangential;     // m, spring from the first particle's point of view
   std::vector<double> conductance;  // W/K, 2 k a of the last contact evaluation (0: apart)

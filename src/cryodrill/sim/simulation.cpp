@@ -67,7 +67,7 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   wall_heat_flow_.assign(n, 0.0);
 
   // Forces at t = 0, needed by the first half kick, and the first heat interval.
-  neighbors_.build(particles_, skin_);
+  rebuild_neighbors();
   compute_contacts();
   update_heat(0.0);
 }
@@ -124,7 +124,31 @@ void Simulation::drift(double dt) {
 
 void Simulation::update_neighbors() {
   if (neighbors_.needs_rebuild(particles_))
+    rebuild_neighbors();
+}
+
+void Simulation::rebuild_neighbors() {
+  if (particles_.size() < kReorderMinParticles) {
     neighbors_.build(particles_, skin_);
+    return;
+  }
+  // Sort the store along the grid first, then carry the contact state over.
+  const std::vector<std::uint32_t> order =
+      spatial_order(particles_.position, 2.0 * max_radius_ + skin_);
+  particles_.permute(order);
+  const std::size_t wall_count = walls_.size();
+  if (wall_count > 0) {
+    std::vector<Vec3> tangential(wall_tangential_.size());
+    std::vector<double> conductance(wall_conductance_.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::size_t w = 0; w < wall_count; ++w) {
+        tangential[k * wall_count + w] = wall_tangential_[order[k] * wall_count + w];
+        conductance[k * wall_count + w] = wall_conductance_[order[k] * wall_count + w];
+      }
+    wall_tangential_.swap(tangential);
+    wall_conductance_.swap(conductance);
+  }
+  neighbors_.build(particles_, skin_, &order);
 }
 
 void Simulation::compute_contacts() {
@@ -326,6 +350,44 @@ std::uint64_t Simulation::state_hash() const {
   mix(p.angular_velocity.data(), p.angular_velocity.size() * sizeof(Vec3));
   mix(p.temperature.data(), p.temperature.size() * sizeof(double));
   return hash;
+}
+
+SimulationSnapshot Simulation::snapshot() const {
+  SimulationSnapshot s;
+  s.particles = particles_;
+  s.walls = walls_;
+  s.neighbors = neighbors_.snapshot();
+  s.wall_tangential = wall_tangential_;
+  s.wall_conductance = wall_conductance_;
+  s.time_s = time_;
+  s.step_count = step_count_;
+  s.thermal_every = thermal_every_;
+  s.steps_since_heat = steps_since_heat_;
+  s.wall_heat_j = wall_heat_j_;
+  return s;
+}
+
+void Simulation::restore(SimulationSnapshot s) {
+  const std::size_t n = s.particles.size();
+  const std::size_t pairs = s.neighbors.partner.size();
+  if (n == 0 || s.walls.size() != walls_.size() || s.wall_tangential.size() != n * walls_.size() ||
+      s.wall_conductance.size() != n * walls_.size() || s.neighbors.row_start.size() != n + 1 ||
+      s.neighbors.tangential.size() != pairs || s.neighbors.conductance.size() != pairs ||
+      s.neighbors.position_at_build.size() != n)
+    throw std::invalid_argument("the snapshot does not match this simulation's layout");
+  particles_ = std::move(s.particles);
+  walls_ = std::move(s.walls);
+  neighbors_.restore(std::move(s.neighbors));
+  wall_tangential_ = std::move(s.wall_tangential);
+  wall_conductance_ = std::move(s.wall_conductance);
+  time_ = s.time_s;
+  step_count_ = s.step_count;
+  thermal_every_ = s.thermal_every;
+  steps_since_heat_ = s.steps_since_heat;
+  wall_heat_j_ = s.wall_heat_j;
+  conductance_sum_.assign(n, 0.0);
+  wall_heat_flow_.assign(n, 0.0);
+  max_radius_ = *std::max_element(particles_.radius.begin(), particles_.radius.end());
 }
 
 }  // namespace cryodrill

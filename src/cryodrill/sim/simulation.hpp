@@ -46,6 +46,23 @@ struct Diagnostics {
 
 enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kCount };
 
+// Everything a Simulation changes as it runs. Restoring a snapshot into a
+// Simulation built from the same scenario continues bit-for-bit as if it had
+// never stopped (checkpoints, io/checkpoint.hpp).
+struct SimulationSnapshot {
+  ParticleStore particles;
+  std::vector<Wall> walls;  // walls may move (pistons)
+  NeighborList::Snapshot neighbors;
+  std::vector<Vec3> wall_tangential;     // m, particle-major: i * walls + w
+  std::vector<double> wall_conductance;  // W/K, same layout
+  double time_s = 0.0;
+  std::uint64_t step_count = 0;
+  int thermal_every = 1;
+  int steps_since_heat = 0;
+  double wall_heat_j = 0.0;
+  std::uint64_t random_state = 0;  // for stages that draw random numbers (none yet)
+};
+
 class Simulation {
  public:
   Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
@@ -72,6 +89,11 @@ class Simulation {
   std::vector<Wall>& mutable_walls() { return walls_; }
   const NeighborList& neighbors() const { return neighbors_; }
 
+  SimulationSnapshot snapshot() const;
+  // Replaces the whole evolving state. Throws std::invalid_argument when the
+  // snapshot does not fit (particle or wall count, array sizes).
+  void restore(SimulationSnapshot snapshot);
+
   Diagnostics diagnostics() const;
   // Total heat conducted from walls into particles since the start, J.
   double wall_heat_j() const { return wall_heat_j_; }
@@ -87,6 +109,7 @@ class Simulation {
   void kick(double half_dt);
   void drift(double dt);
   void update_neighbors();
+  void rebuild_neighbors();  // sorts the store in space (large beds), then builds the list
   void compute_contacts();
   void update_heat(double dt_heat);
 

@@ -1,0 +1,48 @@
+// Checkpoints: the whole evolving state of a Simulation in one versioned
+// binary file, written atomically (temporary file, then rename) and protected
+// by a checksum. Loading verifies the magic, the version, the checksum and the
+// settings hash, and refuses a damaged or mismatched file with a message that
+// says which check failed. Restoring a checkpoint into a Simulation built from
+// the same scenario continues bit-for-bit.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "cryodrill/sim/simulation.hpp"
+
+namespace cryodrill {
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct CheckpointHeader {
+  std::uint32_t version = kCheckpointVersion;
+  // Hash of the settings the state belongs to (callers choose what enters it,
+  // e.g. the materials, walls and time step; see settings_hash()).
+  std::uint64_t settings_hash = 0;
+  std::string label;  // free text: what wrote it ("prepare", "run"), for humans
+};
+
+// Writes `snapshot` with `header` to `path` atomically.
+void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
+                      const SimulationSnapshot& snapshot);
+
+// Reads a checkpoint. Throws CheckpointError for a missing, truncated or edited
+// file (checksum), a wrong version, or, when `expected_settings_hash` is not
+// zero, a settings hash that differs.
+SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
+                                   std::uint64_t expected_settings_hash = 0,
+                                   CheckpointHeader* header = nullptr);
+
+// A 64-bit FNV-1a hash of a text (for example the resolved TOML of the
+// settings a state depends on).
+std::uint64_t settings_hash(const std::string& text);
+
+}  // namespace cryodrill
