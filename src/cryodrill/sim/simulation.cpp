@@ -76,8 +76,7 @@ void Simulation::step() {
   const double dt = time_step_;
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kKickDrift)]);
-    kick(0.5 * dt);
-    drift(dt);
+    kick_drift(0.5 * dt, dt);
   }
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kNeighbors)]);
@@ -114,12 +113,15 @@ void Simulation::kick(double half_dt) {
   }
 }
 
-void Simulation::drift(double dt) {
+void Simulation::kick_drift(double half_dt, double dt) {
   const std::size_t n = particles_.size();
   ParticleStore& p = particles_;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
+  }
 }
 
 void Simulation::update_neighbors() {
@@ -159,11 +161,40 @@ void Simulation::compute_contacts() {
 
 #pragma omp parallel if (n >= kParallelMinParticles)
   {
-    // Accumulators start from gravity.
+    // Accumulators start from gravity, then each particle adds its wall
+    // contacts (each particle writes only itself).
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       p.force[i] = p.mass[i] * gravity_;
       p.torque[i] = Vec3{};
+      for (std::size_t w = 0; w < wall_count; ++w) {
+        const Wall& wall = walls_[w];
+        const std::size_t slot = i * wall_count + w;
+        const WallTouch t = touch(wall, p.position[i], p.radius[i]);
+        if (t.overlap <= 0.0) {
+          wall_tangential_[slot] = Vec3{};
+          wall_conductance_[slot] = 0.0;
+          continue;
+        }
+        ContactKinematics c;
+        c.normal = t.normal;
+        c.overlap = t.overlap;
+        const double arm = p.radius[i] - t.overlap;
+        c.relative_velocity =
+            p.velocity[i] - wall.velocity - cross(arm * p.angular_velocity[i], c.normal);
+        c.relative_angular_velocity = p.angular_velocity[i];
+        c.effective_radius = p.radius[i];
+        c.effective_mass = p.mass[i];
+        const PairConstants& pair_constants = materials_.pair(p.material[i], wall.material);
+        const ContactResult r = hertz_mindlin(c, pair_constants, wall_tangential_[slot], dt);
+        wall_tangential_[slot] = r.tangential_displacement;
+        wall_conductance_[slot] =
+            wall.temperature
+                ? contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius)
+                : 0.0;
+        p.force[i] += r.force;
+        p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
+      }
     }
 
     // Particle-particle contacts, each pair once (even slabs, then odd slabs).
@@ -201,41 +232,6 @@ void Simulation::compute_contacts() {
       p.torque[i] += r.rolling_torque - arm_i * moment;
       p.torque[j] -= r.rolling_torque + arm_j * moment;
     });
-
-    // Particle-wall contacts: each particle writes only itself.
-    if (wall_count > 0) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t w = 0; w < wall_count; ++w) {
-          const Wall& wall = walls_[w];
-          const std::size_t slot = i * wall_count + w;
-          const WallTouch t = touch(wall, p.position[i], p.radius[i]);
-          if (t.overlap <= 0.0) {
-            wall_tangential_[slot] = Vec3{};
-            wall_conductance_[slot] = 0.0;
-            continue;
-          }
-          ContactKinematics c;
-          c.normal = t.normal;
-          c.overlap = t.overlap;
-          const double arm = p.radius[i] - t.overlap;
-          c.relative_velocity =
-              p.velocity[i] - wall.velocity - cross(arm * p.angular_velocity[i], c.normal);
-          c.relative_angular_velocity = p.angular_velocity[i];
-          c.effective_radius = p.radius[i];
-          c.effective_mass = p.mass[i];
-          const PairConstants& pair_constants = materials_.pair(p.material[i], wall.material);
-          const ContactResult r = hertz_mindlin(c, pair_constants, wall_tangential_[slot], dt);
-          wall_tangential_[slot] = r.tangential_displacement;
-          wall_conductance_[slot] =
-              wall.temperature
-                  ? contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius)
-                  : 0.0;
-          p.force[i] += r.force;
-          p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
-        }
-      }
-    }
   }
 }
 

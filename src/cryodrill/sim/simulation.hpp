@@ -107,7 +107,7 @@ class Simulation {
 
  private:
   void kick(double half_dt);
-  void drift(double dt);
+  void kick_drift(double half_dt, double dt);  // kick, then drift, in one pass
   void update_neighbors();
   void rebuild_neighbors();  // sorts the store in space (large beds), then builds the list
   void compute_contacts();
