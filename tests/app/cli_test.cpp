@@ -23,7 +23,8 @@ Result cli(const std::string& arguments) {
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) r.output += buffer;
+  while (std::fgets(buffer, sizeof buffer, pipe))
+    r.output += buffer;
   r.status = pclose(pipe);
   return r;
 }
@@ -35,7 +36,9 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
-void write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
+void write(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
 
 std::string read(const fs::path& path) {
   std::ifstream in(path);
@@ -85,12 +88,13 @@ TEST(Cli, RunWritesTheRunDirectory) {
   const Result r = cli("run " + (dir / "bed.toml").string() + " -o " + (dir / "out").string() +
                        " --threads 2 --set output.timeseries_every_s=0.001");
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* file : {"scenario.resolved.toml", "timeseries.csv", "particles_final.csv",
-                           "particles.pvd"})
+  for (const char* file :
+       {"scenario.resolved.toml", "timeseries.csv", "particles_final.csv", "particles.pvd"})
     EXPECT_TRUE(fs::exists(dir / "out" / file)) << file;
   // --set took effect: rows at 0, 1 and 2 ms.
   const std::string series = read(dir / "out" / "timeseries.csv");
-  EXPECT_EQ(series.rfind("time_s,kinetic_energy_j,mean_temperature_c,max_temperature_c,contacts", 0), 0u);
+  EXPECT_EQ(
+      series.rfind("time_s,kinetic_energy_j,mean_temperature_c,max_temperature_c,contacts", 0), 0u);
   EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 4);
   // The resolved scenario records the override and is itself a valid scenario.
   EXPECT_NE(read(dir / "out" / "scenario.resolved.toml").find("timeseries_every_s = 0.001"),
@@ -99,6 +103,43 @@ TEST(Cli, RunWritesTheRunDirectory) {
   // particles_final.csv: header plus one row per particle.
   const std::string final_csv = read(dir / "out" / "particles_final.csv");
   EXPECT_EQ(std::count(final_csv.begin(), final_csv.end(), '\n'), 201);
+}
+
+TEST(Cli, RunContinuesFromItsOwnParticleCsv) {
+  // particles_final.csv is a valid [particles] csv input: a second run starts
+  // where the first ended, with the same particles and temperatures.
+  const fs::path dir = scratch("csv");
+  write(dir / "bed.toml", kSmallBed);
+  ASSERT_EQ(cli("run " + (dir / "bed.toml").string() + " -o " + (dir / "first").string()).status,
+            0);
+  std::string text = kSmallBed;
+  const std::size_t generate = text.find("[particles.generate]");
+  text = text.substr(0, generate) + "[particles]\ncsv = \"first/particles_final.csv\"\n";
+  write(dir / "again.toml", text);
+  const Result r = cli("run " + (dir / "again.toml").string() + " -o " + (dir / "second").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string final_csv = read(dir / "second" / "particles_final.csv");
+  EXPECT_EQ(std::count(final_csv.begin(), final_csv.end(), '\n'), 201);
+  // The first row of the second run's series is the first run's last state:
+  // the mean temperature matches to the 17 digits both files carry.
+  auto last_mean = [](const std::string& series, bool first_row) {
+    std::istringstream in(series);
+    std::string line, header, wanted;
+    std::getline(in, header);
+    while (std::getline(in, line)) {
+      if (!line.empty())
+        wanted = line;
+      if (first_row && !wanted.empty())
+        break;
+    }
+    std::istringstream row(wanted);
+    std::string cell;
+    for (int column = 0; column < 3; ++column)
+      std::getline(row, cell, ',');
+    return std::stod(cell);
+  };
+  EXPECT_NEAR(last_mean(read(dir / "second" / "timeseries.csv"), true),
+              last_mean(read(dir / "first" / "timeseries.csv"), false), 1e-9);
 }
 
 TEST(Cli, BadInputExitsNonZeroNamingKeyAndLine) {
