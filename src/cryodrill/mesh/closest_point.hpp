@@ -147,7 +147,8 @@ struct MeshContact {
 };
 
 // Default coincidence tolerance of sphere_mesh_contacts, as a fraction of the
-// radius: far above round-off (1e-16 relative), far below any real feature.
+// radius: 5e-13 m for a 0.5 mm particle, far above the round-off of tool-sized
+// coordinates (~1e-17 m) and far below any real feature.
 inline constexpr double kCoincidenceFraction = 1e-9;
 
 // The contacts of the sphere (center, radius) with the triangles `candidates`
@@ -156,6 +157,7 @@ inline constexpr double kCoincidenceFraction = 1e-9;
 // nothing). `candidates` must hold every triangle whose box overlaps the
 // sphere's (what MeshGrid returns). The result is ordered faces, edges,
 // vertices, then by triangle index, whatever the order of `candidates`.
+// `coincidence_m` < 0 means kCoincidenceFraction x radius.
 inline void sphere_mesh_contacts(const Vec3& center, double radius, const TriangleMesh& mesh,
                                  std::span<const std::uint32_t> candidates,
                                  std::vector<MeshContact>& contacts, double coincidence_m = -1.0) {

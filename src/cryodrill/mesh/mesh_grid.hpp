@@ -43,12 +43,12 @@ class MeshGrid {
   // Range of cell indices along one axis under [lo, hi], clamped to the grid.
   std::array<int, 2> cell_range(int axis, double lo, double hi) const;
 
-  Vec3 origin_;                              // m, corner of cell (0, 0, 0)
-  double cell_size_ = 0.0;                   // m
-  std::array<int, 3> cells_ = {0, 0, 0};     // cells per axis
-  std::vector<std::uint32_t> cell_start_;    // cell c holds [cell_start_[c], cell_start_[c + 1])
+  Vec3 origin_;                            // m, corner of cell (0, 0, 0)
+  double cell_size_ = 0.0;                 // m
+  std::array<int, 3> cells_ = {0, 0, 0};   // cells per axis
+  std::vector<std::uint32_t> cell_start_;  // cell c holds [cell_start_[c], cell_start_[c + 1])
   std::vector<std::uint32_t> cell_triangles_;
-  std::vector<Aabb> boxes_;                  // box of each triangle
+  std::vector<Aabb> boxes_;  // box of each triangle
 };
 
 }  // namespace cryodrill

@@ -22,8 +22,8 @@ namespace cryodrill {
 namespace {
 
 constexpr std::size_t kHeaderBytes = 80;
-constexpr std::size_t kBinaryPreamble = 84;   // header + uint32 triangle count
-constexpr std::size_t kBinaryTriangle = 50;   // 12 floats + uint16 attribute
+constexpr std::size_t kBinaryPreamble = 84;  // header + uint32 triangle count
+constexpr std::size_t kBinaryTriangle = 50;  // 12 floats + uint16 attribute
 
 std::string read_whole_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -69,8 +69,7 @@ bool starts_with_solid(std::string_view bytes) {
   return word == "solid";
 }
 
-TriangleMesh read_binary(const std::filesystem::path& path, std::string_view bytes,
-                         double scale) {
+TriangleMesh read_binary(const std::filesystem::path& path, std::string_view bytes, double scale) {
   const std::uint32_t count = load_u32(bytes.data() + kHeaderBytes);
   TriangleMesh mesh;
   mesh.vertices.reserve(3 * static_cast<std::size_t>(count));
@@ -83,9 +82,10 @@ TriangleMesh read_binary(const std::filesystem::path& path, std::string_view byt
       for (int i = 0; i < 3; ++i) {
         const float f = std::bit_cast<float>(load_u32(record + 12 * v + 4 * i));
         if (!std::isfinite(f))
-          throw MeshError(fmt::format("{}: binary STL triangle {} (of {}) has a non-finite "
-                                      "coordinate ({})",
-                                      path.string(), t + 1, count, f));
+          throw MeshError(
+              fmt::format("{}: binary STL triangle {} (of {}) has a non-finite "
+                          "coordinate ({})",
+                          path.string(), t + 1, count, f));
         xyz[i] = scale * static_cast<double>(f);
       }
       mesh.vertices.push_back({xyz[0], xyz[1], xyz[2]});
@@ -217,8 +217,8 @@ TriangleMesh read_ascii(const std::filesystem::path& path, std::string_view text
 
 TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& options) {
   if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw MeshError(fmt::format("{}: the STL scale must be > 0 (got {})", path.string(),
-                                options.scale));
+    throw MeshError(
+        fmt::format("{}: the STL scale must be > 0 (got {})", path.string(), options.scale));
   const std::string bytes = read_whole_file(path);
 
   // Binary when the size matches the count; else ASCII when it reads as text
@@ -226,8 +226,9 @@ TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& o
   TriangleMesh mesh;
   const bool size_matches =
       bytes.size() >= kBinaryPreamble &&
-      bytes.size() == kBinaryPreamble + kBinaryTriangle * static_cast<std::uint64_t>(load_u32(
-                                                              bytes.data() + kHeaderBytes));
+      bytes.size() ==
+          kBinaryPreamble +
+              kBinaryTriangle * static_cast<std::uint64_t>(load_u32(bytes.data() + kHeaderBytes));
   if (size_matches) {
     mesh = read_binary(path, bytes, options.scale);
   } else if (starts_with_solid(bytes) && looks_like_text(bytes)) {
@@ -235,9 +236,9 @@ TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& o
   } else if (bytes.empty()) {
     throw MeshError(fmt::format("{}: the STL file is empty", path.string()));
   } else if (bytes.size() < kBinaryPreamble) {
-    throw MeshError(fmt::format(
-        "{}: truncated binary STL: {} bytes, shorter than the 84-byte header and count",
-        path.string(), bytes.size()));
+    throw MeshError(
+        fmt::format("{}: truncated binary STL: {} bytes, shorter than the 84-byte header and count",
+                    path.string(), bytes.size()));
   } else {
     const std::uint64_t count = load_u32(bytes.data() + kHeaderBytes);
     throw MeshError(fmt::format(
@@ -251,8 +252,8 @@ TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& o
   const double diagonal = box.empty() ? 0.0 : norm(box.max - box.min);
   const double tolerance = options.weld_tolerance_m.value_or(1e-6 * diagonal);
   if (!(tolerance >= 0.0))
-    throw MeshError(fmt::format("{}: the weld tolerance must be >= 0 (got {})", path.string(),
-                                tolerance));
+    throw MeshError(
+        fmt::format("{}: the weld tolerance must be >= 0 (got {})", path.string(), tolerance));
   weld_vertices(mesh, tolerance);
   return mesh;
 }
@@ -292,8 +293,7 @@ void write_stl(const TriangleMesh& mesh, const std::filesystem::path& path, StlF
       const Vec3& n = normals[t];
       out += fmt::format("  facet normal {} {} {}\n    outer loop\n", n.x, n.y, n.z);
       for (const Vec3& p : corners(mesh, t))
-        out += fmt::format("      vertex {} {} {}\n", inverse * p.x, inverse * p.y,
-                           inverse * p.z);
+        out += fmt::format("      vertex {} {} {}\n", inverse * p.x, inverse * p.y, inverse * p.z);
       out += "    endloop\n  endfacet\n";
     }
     out += "endsolid cryodrill\n";

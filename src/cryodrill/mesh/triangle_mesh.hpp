@@ -17,7 +17,7 @@
 namespace cryodrill {
 
 struct TriangleMesh {
-  std::vector<Vec3> vertices;                            // m
+  std::vector<Vec3> vertices;                           // m
   std::vector<std::array<std::uint32_t, 3>> triangles;  // indices into vertices
 };
 
