@@ -26,6 +26,12 @@
 //     vector<Vec3> wall_tangential, vector<f64> wall_conductance,
 //     f64 time_s, u64 step_count, i32 thermal_every, i32 steps_since_heat,
 //     f64 wall_heat_j, u64 random_state
+//     tool         u8 has_tool (0 or 1); when 1, the ToolSnapshot:
+//                  f64 axis_x_m, axis_y_m, tip_height_m, angle_rad,
+//                  angular_velocity_rad_s, feed_velocity_m_s,
+//                  vector<Vec3> tangential, normal, vector<f64> conductance,
+//                  vector<i32> element, vector<f64> element_temperature_k,
+//                  element_heat_w, Vec3 force, Vec3 torque, f64 heat_j
 //   trailer
 //     u64      checksum: FNV-1a 64 of every byte before it
 //     u64      file_length (again)
@@ -258,6 +264,49 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   return s;
 }
 
+void put_tool(Writer& out, const ToolSnapshot& t) {
+  out.put(t.pose.axis_x_m);
+  out.put(t.pose.axis_y_m);
+  out.put(t.pose.tip_height_m);
+  out.put(t.pose.angle_rad);
+  out.put(t.pose.angular_velocity_rad_s);
+  out.put(t.pose.feed_velocity_m_s);
+  out.put_vector(t.tangential);
+  out.put_vector(t.normal);
+  out.put_vector(t.conductance);
+  out.put_vector(t.element);
+  out.put_vector(t.element_temperature_k);
+  out.put_vector(t.element_heat_w);
+  out.put(t.force);
+  out.put(t.torque);
+  out.put(t.heat_j);
+}
+
+ToolSnapshot get_tool(Reader& in) {
+  ToolSnapshot t;
+  t.pose.axis_x_m = in.get<double>("the tool's axis_x_m");
+  t.pose.axis_y_m = in.get<double>("the tool's axis_y_m");
+  t.pose.tip_height_m = in.get<double>("the tool's tip_height_m");
+  t.pose.angle_rad = in.get<double>("the tool's angle_rad");
+  t.pose.angular_velocity_rad_s = in.get<double>("the tool's angular_velocity_rad_s");
+  t.pose.feed_velocity_m_s = in.get<double>("the tool's feed_velocity_m_s");
+  t.tangential = in.get_vector<Vec3>("tool tangential");
+  t.normal = in.get_vector<Vec3>("tool normal");
+  t.conductance = in.get_vector<double>("tool conductance");
+  t.element = in.get_vector<std::int32_t>("tool element");
+  t.element_temperature_k = in.get_vector<double>("tool element_temperature_k");
+  t.element_heat_w = in.get_vector<double>("tool element_heat_w");
+  t.force = in.get<Vec3>("the tool's force");
+  t.torque = in.get<Vec3>("the tool's torque");
+  t.heat_j = in.get<double>("the tool's heat_j");
+  // The slot arrays have one entry per slot each.
+  const std::size_t slots = t.normal.size();
+  for (std::size_t size : {t.tangential.size(), t.conductance.size(), t.element.size()})
+    if (size != slots)
+      in.damaged(fmt::format("tool slot arrays of {} and {} entries", slots, size));
+  return t;
+}
+
 // The whole file's bytes, or CheckpointError when it cannot be read.
 std::string read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -300,6 +349,9 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   out.put(static_cast<std::int32_t>(snapshot.steps_since_heat));
   out.put(snapshot.wall_heat_j);
   out.put(snapshot.random_state);
+  out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
+  if (snapshot.tool)
+    put_tool(out, *snapshot.tool);
 
   // Length (in the header and the trailer) and checksum.
   std::string& bytes = out.bytes();
@@ -378,6 +430,11 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   snapshot.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
   snapshot.wall_heat_j = in.get<double>("wall_heat_j");
   snapshot.random_state = in.get<std::uint64_t>("random_state");
+  const auto has_tool = in.get<std::uint8_t>("the tool flag");
+  if (has_tool > 1)
+    in.damaged(fmt::format("tool flag {} is neither 0 nor 1", has_tool));
+  if (has_tool == 1)
+    snapshot.tool = get_tool(in);
   if (in.remaining() != 0)
     in.damaged(fmt::format("{} bytes after the payload", in.remaining()));
 

@@ -5,9 +5,14 @@
 //
 //   kKickDrift   v += dt/2 F/m, omega += dt/2 T/I, x += dt v          (integrator)
 //   kNeighbors   rebuild the pair list if a particle moved > skin/2
-//   kContacts    zero F, T; gravity; pair contacts; wall contacts     (accumulators)
+//   kContacts    zero F, T; gravity; wall contacts; tool contacts;     (accumulators)
+//                pair contacts; the tool's reaction
 //   kKick        v += dt/2 F/m, omega += dt/2 T/I                      (integrator)
 //   kHeat        every N steps: contact heat flows, then T += dt_th Q/(m c(T))
+//
+// The tool (optional, drilling/tool_body.hpp) is a rigid body moved by the
+// caller: set its pose before each step. A Simulation without one does no
+// per-particle tool work at all and gives the same bits as before it existed.
 //
 // Only the integrators change state; the contact and heat stages add into
 // accumulators. Every sum is taken in an order fixed by the neighbour list
@@ -17,9 +22,12 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "cryodrill/contact/wall.hpp"
+#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/drilling/tool_contact_slots.hpp"
 #include "cryodrill/materials/material_table.hpp"
 #include "cryodrill/neighbors/neighbor_list.hpp"
 #include "cryodrill/particles/particle_store.hpp"
@@ -41,10 +49,25 @@ struct Diagnostics {
   double mean_temperature_k = 0.0;
   double max_temperature_k = 0.0;
   double heat_content_j = 0.0;  // sum of m c T (exact for constant c), J
-  std::uint64_t contacts = 0;   // particle-particle plus particle-wall contacts
+  std::uint64_t contacts = 0;   // particle-particle, -wall and -tool (in slots) contacts
 };
 
 enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kCount };
+
+// The evolving state of the tool: its pose, the contact slots and the heat
+// and reaction of the last stages (the mesh and material are settings).
+struct ToolSnapshot {
+  ToolPose pose;
+  std::vector<Vec3> tangential;               // m, world frame, particle-major: i * kToolSlots + s
+  std::vector<Vec3> normal;                   // unit, tool frame; zero: the slot is empty
+  std::vector<double> conductance;            // W/K, 2 k* a of the last contact stage
+  std::vector<std::int32_t> element;          // rod element of the contact
+  std::vector<double> element_temperature_k;  // K, as the caller set it (may be empty)
+  std::vector<double> element_heat_w;         // W, of the last heat update
+  Vec3 force;                                 // N, reaction of the last contact stage
+  Vec3 torque;                                // N m
+  double heat_j = 0.0;                        // J, cumulative, into the tool
+};
 
 // Everything a Simulation changes as it runs. Restoring a snapshot into a
 // Simulation built from the same scenario continues bit-for-bit as if it had
@@ -60,7 +83,8 @@ struct SimulationSnapshot {
   int thermal_every = 1;
   int steps_since_heat = 0;
   double wall_heat_j = 0.0;
-  std::uint64_t random_state = 0;  // for stages that draw random numbers (none yet)
+  std::uint64_t random_state = 0;    // for stages that draw random numbers (none yet)
+  std::optional<ToolSnapshot> tool;  // none: no tool
 };
 
 class Simulation {
@@ -68,7 +92,9 @@ class Simulation {
   Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
              const SimulationConfig& config);
 
-  // Advances one mechanical step of time_step().
+  // Advances one mechanical step of time_step(). With a tool, throws
+  // std::invalid_argument first (changing nothing) when its
+  // element_temperature_k is neither empty nor one per element.
   void step();
   // Steps until time() >= t_s (the last step is not shortened).
   void run_until(double t_s);
@@ -79,6 +105,8 @@ class Simulation {
   double skin() const { return skin_; }
   // Mechanical steps between the last two heat updates (the derived or set N).
   int thermal_every() const { return thermal_every_; }
+  // Mechanical steps since the last heat update (0 right after one).
+  int steps_since_heat() const { return steps_since_heat_; }
 
   const MaterialTable& materials() const { return materials_; }
   // The particle store. Beds of kReorderMinParticles or more are sorted in
@@ -89,9 +117,41 @@ class Simulation {
   std::vector<Wall>& mutable_walls() { return walls_; }
   const NeighborList& neighbors() const { return neighbors_; }
 
+  // The drill tool. set_tool adds one, at the pose it carries (its pose now),
+  // with empty contact slots: its contacts with the particles as they are
+  // now are evaluated at once and added to the force accumulators (the next
+  // half kick feels them) and to the reaction. Throws std::invalid_argument
+  // for a tool material outside the table, a particle material without a
+  // declared pair with it or element temperatures of the wrong size, and
+  // std::logic_error when there is a tool already.
+  void set_tool(ToolBody tool);
+  // The tool, or nullptr when there is none.
+  const ToolBody* tool() const { return tool_ ? &*tool_ : nullptr; }
+  ToolBody* mutable_tool() { return tool_ ? &*tool_ : nullptr; }
+  // Sets the pose for the next step (its value at the end of that step).
+  // Throws std::logic_error without a tool.
+  void set_tool_pose(const ToolPose& pose);
+  // Reaction of the particles on the tool at the last contact stage: the
+  // negative of every force the particles received from it, N, and the moment
+  // of those forces about the axis point at tip height, N m. torque.z is the
+  // torque the soil exerts about the axis: against the rotation it has the
+  // opposite sign of the angular velocity, and the drilling torque the drive
+  // supplies is -torque.z. Zero without a tool.
+  const Vec3& tool_force() const { return tool_force_; }
+  const Vec3& tool_torque() const { return tool_torque_; }
+  // Total heat conducted from the particles into the tool since the start, J
+  // (positive into the tool). Also summed per element in
+  // ToolBody::element_heat_w at each heat update.
+  double tool_heat_j() const { return tool_heat_j_; }
+
   SimulationSnapshot snapshot() const;
   // Replaces the whole evolving state. Throws std::invalid_argument when the
-  // snapshot does not fit (particle or wall count, array sizes).
+  // snapshot does not fit (particle or wall count, array sizes, a tool in the
+  // snapshot but none here). A snapshot without a tool restored into a
+  // simulation with one (a prepared sample, then drilled) empties the tool's
+  // contact slots, zeroes its heat and, as set_tool does, adds its contacts
+  // on the restored state to the accumulators; its pose and element
+  // temperatures stay as set.
   void restore(SimulationSnapshot snapshot);
 
   Diagnostics diagnostics() const;
@@ -111,6 +171,24 @@ class Simulation {
   void update_neighbors();
   void rebuild_neighbors();  // sorts the store in space (large beds), then builds the list
   void compute_contacts();
+  // Buffers of one thread for the tool contacts (reused, so warm steps do not allocate).
+  struct ToolScratch {
+    std::vector<std::uint32_t> candidates;
+    std::vector<MeshContact> contacts;
+    std::vector<ToolSlotMatch> matches;
+  };
+  // Tool contacts of particle i into its accumulators, slots and reaction
+  // scratch (each particle writes only itself).
+  void add_tool_contacts(std::size_t i, const ToolFrame& frame, ToolScratch& scratch);
+  void clear_tool_slot(std::size_t slot);
+  // Throws std::invalid_argument unless the element temperatures are empty
+  // or one per element.
+  static void check_element_temperatures(const ToolBody& tool);
+  // Empty slots, zero reaction and heat, scratch sized for the particles.
+  void reset_tool_state();
+  // Evaluates the tool's contacts on the current state into the accumulators.
+  void join_tool();
+  void sum_tool_reaction();
   void update_heat(double dt_heat);
 
   MaterialTable materials_;
@@ -133,6 +211,24 @@ class Simulation {
   double wall_heat_j_ = 0.0;
   std::vector<double> conductance_sum_;  // W/K per particle, scratch of the heat stage
   std::vector<double> wall_heat_flow_;   // W per particle from walls, scratch of the heat stage
+
+  // The tool and its contact state (all empty without a tool). Slots are
+  // particle-major, i * kToolSlots + s, written by the contact stage.
+  std::optional<ToolBody> tool_;
+  std::vector<Vec3> tool_tangential_;       // m, world frame
+  std::vector<Vec3> tool_normal_;           // unit, tool frame; zero: empty slot
+  std::vector<double> tool_conductance_;    // W/K
+  std::vector<std::int32_t> tool_element_;  // rod element of the contact
+  Vec3 tool_force_;                         // N, written by the contact stage
+  Vec3 tool_torque_;                        // N m, about the axis point at tip height
+  double tool_heat_j_ = 0.0;                // J, into the tool, written by the heat stage
+  // Scratch: each particle's share of the reaction (contact stage) and each
+  // slot's heat flow into the particle (heat stage), summed serially in
+  // particle order; one candidate buffer per thread.
+  std::vector<Vec3> tool_reaction_force_;
+  std::vector<Vec3> tool_reaction_torque_;
+  std::vector<double> tool_slot_heat_;
+  std::vector<ToolScratch> tool_scratch_;
   std::array<double, static_cast<int>(Stage::kCount)> stage_seconds_{};
 };
 
