@@ -10,4 +10,7 @@ target_compile_definitions(cryodrill_tests PRIVATE
                            CRYODRILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            CRYODRILL_CLI="$<TARGET_FILE:cryodrill_cli>")
 add_dependencies(cryodrill_tests cryodrill_cli)
-gtest_discover_tests(cryodrill_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Passive OpenMP waiting: on a loaded machine, spinning threads at the many
+# barriers of a step would slow two-thread tests by orders of magnitude.
+gtest_discover_tests(cryodrill_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")

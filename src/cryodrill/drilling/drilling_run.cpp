@@ -1,0 +1,291 @@
+#include "cryodrill/drilling/drilling_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace cryodrill {
+
+namespace {
+
+constexpr double kCelsiusOffset = 273.15;
+
+const DrillingSettings& validated(const DrillingSettings& settings) {
+  validate(settings);
+  return settings;
+}
+
+// The integral of the piecewise-linear series from its first time to t (held
+// constant beyond either end).
+double series_integral(const std::vector<TorquePoint>& series, double t) {
+  const TorquePoint& first = series.front();
+  if (t <= first.time_s)
+    return (t - first.time_s) * first.torque_nm;
+  double integral = 0.0;
+  for (std::size_t k = 1; k < series.size(); ++k) {
+    const TorquePoint& a = series[k - 1];
+    const TorquePoint& b = series[k];
+    if (t <= b.time_s) {
+      const double slope = (b.torque_nm - a.torque_nm) / (b.time_s - a.time_s);
+      const double span = t - a.time_s;
+      return integral + span * (a.torque_nm + 0.5 * slope * span);
+    }
+    integral += 0.5 * (b.time_s - a.time_s) * (a.torque_nm + b.torque_nm);
+  }
+  return integral + (t - series.back().time_s) * series.back().torque_nm;
+}
+
+}  // namespace
+
+DrillingRun::DrillingRun(Simulation simulation, ToolBody tool, const DrillingSettings& settings,
+                         std::filesystem::path output_dir)
+    : settings_(validated(settings)),
+      simulation_(std::move(simulation)),
+      rod_(settings_.rod, settings_.start_tip_height_m),
+      start_time_(simulation_.time()),
+      omega_(angular_velocity_rad_s(settings_)),
+      final_tip_(final_tip_height(settings_)),
+      buried_(std::make_unique<bool[]>(rod_.element_count())) {
+  if (tool.element_count() != rod_.element_count() ||
+      tool.element_length_m() != settings_.rod.element_length_m)
+    throw std::invalid_argument("the tool's rod elements (" + std::to_string(tool.element_count()) +
+                                " of " + std::to_string(tool.element_length_m()) +
+                                " m) differ from drilling.rod's (" +
+                                std::to_string(rod_.element_count()) + " of " +
+                                std::to_string(settings_.rod.element_length_m) + " m)");
+  const double drill_length = settings_.start_tip_height_m - final_tip_;
+  feed_end_ = drill_length > 0.0 ? drill_length / settings_.feed_m_s : 0.0;
+
+  // The tool at the start pose, at the rod's temperatures, into the simulation.
+  tool.pose = pose_at(0.0);
+  const std::span<const double> temperatures = rod_.temperatures_k();
+  tool.element_temperature_k.assign(temperatures.begin(), temperatures.end());
+  simulation_.set_tool(std::move(tool));
+
+  // The heat interval under way may have begun before the run (a restored
+  // sample): the rod's first step spans the same interval as the particles'.
+  steps_since_rod_ = simulation_.steps_since_heat();
+  initial_soil_heat_j_ = simulation_.diagnostics().heat_content_j;
+  initial_wall_heat_j_ = simulation_.wall_heat_j();
+  initial_tool_heat_j_ = simulation_.tool_heat_j();
+  state_.soil_surface_m = soil_surface_height();
+  state_.torque_nm =
+      settings_.torque_source == TorqueSource::kDem ? 0.0 : prescribed_torque_nm(0.0);
+  state_.power_w = state_.torque_nm * std::abs(omega_);
+
+  // Output tables and their first rows.
+  if (!output_dir.empty()) {
+    std::filesystem::create_directories(output_dir);
+    std::vector<std::string> drilling = {"time_s", "depth_mm", "torque_nm", "axial_force_n",
+                                         "power_w"};
+    if (settings_.torque_source != TorqueSource::kDem)
+      drilling.push_back("dem_torque_nm");
+    std::vector<std::string> thermal = {"time_s", "depth_mm"};
+    for (std::size_t e : settings_.measurement_elements)
+      thermal.push_back("tmp_e" + std::to_string(e + 1) + "_c");
+    std::vector<std::string> elements = {"time_s"};
+    for (std::size_t e = 0; e < rod_.element_count(); ++e)
+      elements.push_back("e" + std::to_string(e + 1) + "_c");
+    drilling_csv_.emplace(output_dir / "drilling.csv", std::move(drilling));
+    thermal_csv_.emplace(output_dir / "tool_thermal.csv", std::move(thermal));
+    elements_csv_.emplace(output_dir / "tool_elements.csv", std::move(elements));
+    energy_csv_.emplace(
+        output_dir / "energy.csv",
+        std::vector<std::string>{"time_s", "source_j", "soil_exchange_j", "environment_j",
+                                 "walls_j", "tool_stored_j", "soil_stored_j", "balance_error_j"});
+  }
+  write_rows(true);
+}
+
+ToolPose DrillingRun::pose_at(double t_s) const {
+  ToolPose pose;
+  pose.axis_x_m = settings_.axis_x_m;
+  pose.axis_y_m = settings_.axis_y_m;
+  pose.angle_rad = omega_ * t_s;
+  pose.angular_velocity_rad_s = omega_;
+  const bool feeding = t_s < feed_end_;
+  pose.tip_height_m =
+      feeding ? settings_.start_tip_height_m - settings_.feed_m_s * t_s : final_tip_;
+  pose.feed_velocity_m_s = feeding ? -settings_.feed_m_s : 0.0;
+  return pose;
+}
+
+double DrillingRun::prescribed_torque_nm(double t_s) const {
+  switch (settings_.torque_source) {
+    case TorqueSource::kConstant:
+      return settings_.prescribed_torque_nm;
+    case TorqueSource::kTimeSeries: {
+      const std::vector<TorquePoint>& series = settings_.torque_series;
+      if (t_s <= series.front().time_s)
+        return series.front().torque_nm;
+      for (std::size_t k = 1; k < series.size(); ++k) {
+        const TorquePoint& a = series[k - 1];
+        const TorquePoint& b = series[k];
+        if (t_s <= b.time_s)
+          return a.torque_nm +
+                 (b.torque_nm - a.torque_nm) * (t_s - a.time_s) / (b.time_s - a.time_s);
+      }
+      return series.back().torque_nm;
+    }
+    case TorqueSource::kDem:
+      break;
+  }
+  return 0.0;
+}
+
+double DrillingRun::mean_prescribed_torque(double from_s, double to_s) const {
+  if (settings_.torque_source == TorqueSource::kConstant || !(to_s > from_s))
+    return prescribed_torque_nm(from_s);
+  const std::vector<TorquePoint>& series = settings_.torque_series;
+  return (series_integral(series, to_s) - series_integral(series, from_s)) / (to_s - from_s);
+}
+
+void DrillingRun::step() {
+  // The pose at the end of the step, then the step.
+  const double end_time = simulation_.time() + simulation_.time_step() - start_time_;
+  simulation_.set_tool_pose(pose_at(end_time));
+  simulation_.step();
+
+  // The drilling torque against the turning sense, and the axial force, summed
+  // in step order.
+  const double sense = omega_ < 0.0 ? -1.0 : 1.0;
+  dem_torque_sum_ += -sense * simulation_.tool_torque().z;
+  axial_force_sum_ += simulation_.tool_force().z;
+  ++run_steps_since_rod_;
+  ++steps_since_rod_;
+  if (simulation_.steps_since_heat() == 0)
+    step_rod();
+}
+
+void DrillingRun::step_rod() {
+  // The interval the particles' heat update just used, and the run's share of it.
+  const double dt_heat = steps_since_rod_ * simulation_.time_step();
+  const double now = time();
+  const double run_share = static_cast<double>(run_steps_since_rod_) / steps_since_rod_;
+  const double dem_torque = dem_torque_sum_ / run_steps_since_rod_;
+  const double torque = settings_.torque_source == TorqueSource::kDem
+                            ? dem_torque
+                            : mean_prescribed_torque(std::max(rod_time_, 0.0), now);
+  const double power = torque * std::abs(omega_);
+
+  // Buried elements: the whole span below the local soil surface.
+  const double tip = simulation_.tool()->pose.tip_height_m;
+  const double surface = soil_surface_height();
+  const double length = settings_.rod.element_length_m;
+  for (std::size_t e = 0; e < rod_.element_count(); ++e)
+    buried_[e] = tip + static_cast<double>(e + 1) * length <= surface;
+
+  // The rod over the same interval with the soil's heat of that interval, then
+  // its temperatures for the next heat update.
+  ToolBody& tool = *simulation_.mutable_tool();
+  rod_.step(dt_heat, power * run_share, tool.element_heat_w, buried(), tip);
+  const std::span<const double> temperatures = rod_.temperatures_k();
+  std::copy(temperatures.begin(), temperatures.end(), tool.element_temperature_k.begin());
+
+  // The interval's means, and a fresh interval.
+  state_.time_s = now;
+  state_.depth_m = settings_.start_tip_height_m - tip;
+  state_.torque_nm = torque;
+  state_.dem_torque_nm = dem_torque;
+  state_.axial_force_n = axial_force_sum_ / run_steps_since_rod_;
+  state_.power_w = power;
+  state_.soil_surface_m = surface;
+  steps_since_rod_ = 0;
+  run_steps_since_rod_ = 0;
+  dem_torque_sum_ = 0.0;
+  axial_force_sum_ = 0.0;
+  rod_time_ = now;
+  if (now >= next_output_s_ || now >= next_elements_s_)
+    write_rows(false);
+}
+
+double DrillingRun::soil_surface_height() const {
+  const ParticleStore& p = simulation_.particles();
+  const double reach = simulation_.tool()->bounding_radius_m() + settings_.surface_margin_m;
+  double surface = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.position[i].x - settings_.axis_x_m;
+    const double dy = p.position[i].y - settings_.axis_y_m;
+    if (dx * dx + dy * dy <= reach * reach)
+      surface = std::max(surface, p.position[i].z + p.radius[i]);
+  }
+  return surface;
+}
+
+void DrillingRun::run_until(double t_s) {
+  while (time() < t_s)
+    step();
+}
+
+bool DrillingRun::finished() const {
+  return time() >= end_time_s() && steps_since_rod_ == 0;
+}
+
+void DrillingRun::run() {
+  while (!finished())
+    step();
+  if (rows_written_time_ < time())
+    write_rows(true);
+}
+
+DrillingEnergy DrillingRun::energy() const {
+  DrillingEnergy energy;
+  const ToolRodLedger& ledger = rod_.ledger();
+  energy.source_j = ledger.source_j;
+  energy.soil_exchange_j = ledger.soil_j;
+  energy.environment_j = ledger.environment_j;
+  energy.tool_heat_j = simulation_.tool_heat_j() - initial_tool_heat_j_;
+  energy.walls_j = simulation_.wall_heat_j() - initial_wall_heat_j_;
+  energy.tool_stored_j = rod_.stored_heat_change_j();
+  energy.soil_stored_j = simulation_.diagnostics().heat_content_j - initial_soil_heat_j_;
+  energy.balance_error_j = energy.source_j + energy.environment_j + energy.walls_j -
+                           (energy.tool_stored_j + energy.soil_stored_j);
+  return energy;
+}
+
+void DrillingRun::write_rows(bool force) {
+  const double now = time();
+  rows_written_time_ = now;
+  const bool series = force || now >= next_output_s_;
+  const bool elements = force || now >= next_elements_s_;
+  if (series)
+    next_output_s_ =
+        (std::floor(now / settings_.output_interval_s) + 1.0) * settings_.output_interval_s;
+  if (elements)
+    next_elements_s_ =
+        (std::floor(now / settings_.element_interval_s) + 1.0) * settings_.element_interval_s;
+  if (!drilling_csv_)
+    return;
+
+  // drilling.csv, tool_thermal.csv, energy.csv.
+  const std::span<const double> temperatures = rod_.temperatures_k();
+  const double depth_mm = 1e3 * state_.depth_m;
+  if (series || elements) {
+    std::vector<double> drilling = {now, depth_mm, state_.torque_nm, state_.axial_force_n,
+                                    state_.power_w};
+    if (settings_.torque_source != TorqueSource::kDem)
+      drilling.push_back(state_.dem_torque_nm);
+    drilling_csv_->add_row(drilling);
+    std::vector<double> thermal = {now, depth_mm};
+    for (std::size_t e : settings_.measurement_elements)
+      thermal.push_back(temperatures[e] - kCelsiusOffset);
+    thermal_csv_->add_row(thermal);
+    const DrillingEnergy energy_now = energy();
+    energy_csv_->add_row({now, energy_now.source_j, energy_now.soil_exchange_j,
+                          energy_now.environment_j, energy_now.walls_j, energy_now.tool_stored_j,
+                          energy_now.soil_stored_j, energy_now.balance_error_j});
+  }
+
+  // tool_elements.csv.
+  if (elements) {
+    std::vector<double> row = {now};
+    for (double t : temperatures)
+      row.push_back(t - kCelsiusOffset);
+    elements_csv_->add_row(row);
+  }
+}
+
+}  // namespace cryodrill

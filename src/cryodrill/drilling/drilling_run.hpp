@@ -1,0 +1,141 @@
+// DrillingRun: drives a Simulation's tool and the drill string's heat model
+// together (DESIGN.md 1.3; paper sec. 2 and 4.1).
+//
+// Per mechanical step: the tool's pose at the END of the step is set (angle
+// omega t, tip start - feed t until the final tip height, then held, still
+// turning), the simulation steps, and the drilling torque M (the soil's
+// reaction against the turning sense) is added to a sum in step order.
+//
+// Per heat update of the simulation (steps_since_heat() == 0 after a step):
+// the rod steps over the same interval dt_heat = k dt (k the steps since its
+// last step, the multiplication the simulation does) with
+//   source   P = M omega into element 0, M the DEM torque averaged over those
+//            k steps, or the prescribed torque averaged exactly over the
+//            interval (a constant; the integral of the linear series / dt_heat)
+//   soil     ToolBody::element_heat_w: the flows the particles' heat update
+//            just applied over the same dt_heat, so both sides see the same heat
+//   buried   elements whose whole span lies below the soil surface (the
+//            highest particle top within the tool's bounding radius plus
+//            DrillingSettings::surface_margin_m of the axis)
+// and its new temperatures go into ToolBody::element_temperature_k for the
+// next heat update. So rod and particles are always at the same time after a
+// heat update, and the heat budget closes there:
+//   source + environment + walls = delta tool (rod) + delta soil (sum m c T)
+// with the soil-tool exchange cancelling (the rod books element_heat_w dt_heat,
+// the particles its negative; Simulation::tool_heat_j is their sum).
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "cryodrill/drilling/drilling_settings.hpp"
+#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/io/csv_table.hpp"
+#include "cryodrill/sim/simulation.hpp"
+#include "cryodrill/thermal/tool_rod.hpp"
+
+namespace cryodrill {
+
+// Cumulative heat since the run's start, J, at the last heat update.
+struct DrillingEnergy {
+  double source_j = 0.0;         // P = M omega into the bit (rod ledger)
+  double soil_exchange_j = 0.0;  // soil into the tool, the rod's account
+  double tool_heat_j = 0.0;      // soil into the tool, the particles' account
+  double environment_j = 0.0;    // environment into the rod
+  double walls_j = 0.0;          // walls into the particles
+  double tool_stored_j = 0.0;    // change of the rod's sum m c T
+  double soil_stored_j = 0.0;    // change of the particles' sum m c T (constant c)
+  // source + environment + walls - (tool_stored + soil_stored).
+  double balance_error_j = 0.0;
+};
+
+// The drilling quantities of the last heat interval (written at each heat update).
+struct DrillingState {
+  double time_s = 0.0;          // run time of the last heat update
+  double depth_m = 0.0;         // start tip height - tip height
+  double torque_nm = 0.0;       // M used for the source (interval mean)
+  double dem_torque_nm = 0.0;   // DEM drilling torque (interval mean)
+  double axial_force_n = 0.0;   // soil's force on the tool along +z (interval mean)
+  double power_w = 0.0;         // M omega
+  double soil_surface_m = 0.0;  // world z; -infinity: no particle near the axis
+};
+
+class DrillingRun {
+ public:
+  // Validates the settings, builds the rod (its initial profile for the start
+  // tip height), gives `tool` the pose at the run's start and the rod's
+  // temperatures and sets it into `simulation` (whose time is the run's time
+  // zero; it may be a restored sample). Writes the CSV headers and first rows
+  // into `output_dir` unless it is empty (then nothing is written). Throws
+  // std::invalid_argument when the tool's rod elements differ from the
+  // settings' (count or length), and whatever validate and set_tool throw.
+  DrillingRun(Simulation simulation, ToolBody tool, const DrillingSettings& settings,
+              std::filesystem::path output_dir = {});
+
+  // One mechanical step (and the rod's step when a heat update ended it).
+  void step();
+  // Steps until the run time reaches end_time_s() and a heat update has
+  // brought rod and particles to the same time.
+  void run();
+  // Steps until run time >= t_s (the last step is not shortened).
+  void run_until(double t_s);
+  bool finished() const;
+
+  // Run time, s: the simulation's time since the run's start.
+  double time() const { return simulation_.time() - start_time_; }
+  // End of the feed, and of the run (feed end + keep_going_s), run time s.
+  double feed_end_s() const { return feed_end_; }
+  double end_time_s() const { return feed_end_ + settings_.keep_going_s; }
+  // The prescribed pose at run time t_s.
+  ToolPose pose_at(double t_s) const;
+  // The drilling torque prescribed at run time t_s (kConstant, kTimeSeries).
+  double prescribed_torque_nm(double t_s) const;
+  double angular_velocity() const { return omega_; }
+
+  const Simulation& simulation() const { return simulation_; }
+  const ToolRod& rod() const { return rod_; }
+  const DrillingSettings& settings() const { return settings_; }
+  const DrillingState& state() const { return state_; }
+  // Buried flag per element, of the last heat update.
+  std::span<const bool> buried() const { return {buried_.get(), rod_.element_count()}; }
+  // The heat budget at the last heat update.
+  DrillingEnergy energy() const;
+
+ private:
+  void step_rod();
+  double soil_surface_height() const;
+  double mean_prescribed_torque(double from_s, double to_s) const;
+  // Writes the rows that are due (all of them when `force`).
+  void write_rows(bool force);
+
+  DrillingSettings settings_;
+  Simulation simulation_;
+  ToolRod rod_;
+  double start_time_ = 0.0;  // simulation time of the run's start
+  double omega_ = 0.0;       // rad/s about +z
+  double final_tip_ = 0.0;   // m, world z
+  double feed_end_ = 0.0;    // run time s
+  double initial_soil_heat_j_ = 0.0;
+  double initial_wall_heat_j_ = 0.0;
+  double initial_tool_heat_j_ = 0.0;
+  // Sums since the rod's last step, in step order (written by step()).
+  int steps_since_rod_ = 0;      // of the simulation's heat interval
+  int run_steps_since_rod_ = 0;  // of those, the run's (a restored sample's interval began before)
+  double dem_torque_sum_ = 0.0;
+  double axial_force_sum_ = 0.0;
+  double rod_time_ = 0.0;           // run time of the rod's last step
+  std::unique_ptr<bool[]> buried_;  // per element (ToolRod takes a span of bool)
+  DrillingState state_;
+
+  // Output (none when the directory is empty).
+  std::optional<CsvTable> drilling_csv_, thermal_csv_, elements_csv_, energy_csv_;
+  double next_output_s_ = 0.0;
+  double next_elements_s_ = 0.0;
+  double rows_written_time_ = -1.0;  // run time of the last rows
+};
+
+}  // namespace cryodrill
