@@ -7,6 +7,8 @@
 #include <exception>
 #include <iostream>
 
+#include "cryodrill/sample/prepare.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "cryodrill/sim/build.hpp"
@@ -52,11 +54,33 @@ int main(int argc, char** argv) {
   check->add_option("scenario", check_path, "Scenario TOML file")->required();
   check->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
 
+  std::string prepare_path;
+  std::string sample_path;
+  CLI::App* prepare =
+      app.add_subcommand("prepare", "Prepare the soil sample of a scenario's [sample] and save it");
+  prepare->add_option("scenario", prepare_path, "Scenario TOML file with a [sample] table")
+      ->required()
+      ->check(CLI::ExistingFile);
+  prepare->add_option("-o,--output", sample_path, "Checkpoint to write (SAMPLE.ckpt)")->required();
+  prepare->add_option("--threads", threads, "OpenMP threads (default: scenario, then OpenMP's)")
+      ->check(CLI::PositiveNumber);
+  prepare->add_option("--set", overrides, "Override a scenario key: KEY=VALUE (repeatable)");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (*run) {
       const Scenario scenario = load(scenario_path, overrides);
+      if (scenario.sample && scenario.sample->from.empty())
+        throw std::runtime_error(fmt::format(
+            "{} describes a sample to prepare: run `cryodrill prepare {} -o SAMPLE.ckpt`, then "
+            "start a scenario from it with [sample] from = \"SAMPLE.ckpt\"",
+            scenario_path, scenario_path));
+      if (scenario.sample)
+        throw std::runtime_error(
+            "cryodrill run cannot start from a prepared sample yet: build_simulation "
+            "(src/cryodrill/sim/build.cpp) has to hand [sample] from to "
+            "simulation_from_sample (docs/sample.md); `cryodrill check` loads it already");
       set_threads(threads, scenario);
       const cryodrill::RunReport report =
           cryodrill::run_scenario(scenario, {output_dir, &std::cerr});
@@ -68,10 +92,28 @@ int main(int argc, char** argv) {
           report.final_state.max_temperature_k - cryodrill::kCelsiusToKelvin, output_dir);
     } else if (*check) {
       const Scenario scenario = load(check_path, overrides);
-      // Building reads the particle file and checks the pair table too.
-      const cryodrill::Simulation sim = cryodrill::build_simulation(scenario);
-      std::cout << fmt::format("{}: ok ({} particles, {} walls, time step {:.3g} s)\n", check_path,
-                               sim.particles().size(), sim.walls().size(), sim.time_step());
+      if (scenario.sample && scenario.sample->from.empty()) {
+        std::cout << fmt::format("{}: ok (a sample to prepare: {} zones)\n", check_path,
+                                 scenario.sample->zones.size());
+      } else {
+        // Building reads the particle file (or the prepared sample) and checks the pair table.
+        const cryodrill::Simulation sim = scenario.sample
+                                              ? cryodrill::simulation_from_sample(scenario)
+                                              : cryodrill::build_simulation(scenario);
+        std::cout << fmt::format("{}: ok ({} particles, {} walls, time step {:.3g} s)\n",
+                                 check_path, sim.particles().size(), sim.walls().size(),
+                                 sim.time_step());
+      }
+    } else if (*prepare) {
+      const Scenario scenario = load(prepare_path, overrides);
+      set_threads(threads, scenario);
+      std::cerr << fmt::format("cryodrill prepare: {} on {} threads\n", prepare_path,
+                               omp_get_max_threads());
+      const cryodrill::PreparedSample sample = cryodrill::prepare_sample(scenario, {&std::cerr});
+      cryodrill::write_prepared_sample(sample_path, sample, scenario);
+      std::cout << cryodrill::sample_report_summary(sample, scenario)
+                << fmt::format("  written: {} (+ .zones.csv, sample_report.json beside it)\n",
+                               sample_path);
     }
   } catch (const std::exception& e) {
     std::cerr << "cryodrill: error: " << e.what() << "\n";

@@ -194,6 +194,62 @@ void expect_same_settings(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(ga.region.min_m, gb.region.min_m);
     EXPECT_EQ(ga.region.max_m, gb.region.max_m);
   }
+
+  ASSERT_EQ(a.sample.has_value(), b.sample.has_value());
+  if (a.sample) {
+    const SampleSettings& sa = *a.sample;
+    const SampleSettings& sb = *b.sample;
+    EXPECT_EQ(sa.from, sb.from);
+    EXPECT_EQ(sa.container_radius_m, sb.container_radius_m);
+    EXPECT_EQ(sa.height_m, sb.height_m);
+    EXPECT_EQ(sa.wall_material, sb.wall_material);
+    EXPECT_EQ(sa.temperature_k, sb.temperature_k);
+    EXPECT_EQ(sa.temperature_profile_k, sb.temperature_profile_k);
+    EXPECT_EQ(sa.ice_wt_pct, sb.ice_wt_pct);
+    EXPECT_EQ(sa.seed, sb.seed);
+    EXPECT_EQ(sa.solid_fraction_estimate, sb.solid_fraction_estimate);
+    EXPECT_EQ(sa.insertion_solid_fraction, sb.insertion_solid_fraction);
+    EXPECT_EQ(sa.deposition, sb.deposition);
+    EXPECT_EQ(sa.confine_zones, sb.confine_zones);
+    EXPECT_EQ(sa.local_damping, sb.local_damping);
+    EXPECT_EQ(sa.settle_energy_ratio, sb.settle_energy_ratio);
+    EXPECT_EQ(sa.settle_force_ratio, sb.settle_force_ratio);
+    EXPECT_EQ(sa.settle_max_s, sb.settle_max_s);
+    EXPECT_EQ(sa.relax_min_s, sb.relax_min_s);
+    EXPECT_EQ(sa.relax_max_s, sb.relax_max_s);
+    const CompactionSettings& ca = sa.compaction;
+    const CompactionSettings& cb = sb.compaction;
+    EXPECT_EQ(ca.cycles, cb.cycles);
+    EXPECT_EQ(ca.target, cb.target);
+    EXPECT_EQ(ca.pressure_pa, cb.pressure_pa);
+    EXPECT_EQ(ca.bulk_density_kg_m3, cb.bulk_density_kg_m3);
+    EXPECT_EQ(ca.piston_speed_m_s, cb.piston_speed_m_s);
+    EXPECT_EQ(ca.unload_speed_m_s, cb.unload_speed_m_s);
+    EXPECT_EQ(ca.hold_s, cb.hold_s);
+    EXPECT_EQ(ca.max_pressure_pa, cb.max_pressure_pa);
+    EXPECT_EQ(ca.piston_material, cb.piston_material);
+    ASSERT_EQ(sa.zones.size(), sb.zones.size());
+    for (std::size_t i = 0; i < sa.zones.size(); ++i) {
+      SCOPED_TRACE("zone " + std::to_string(i));
+      const SampleZoneSettings& za = sa.zones[i];
+      const SampleZoneSettings& zb = sb.zones[i];
+      EXPECT_EQ(za.name, zb.name);
+      EXPECT_EQ(za.radius_min_m, zb.radius_min_m);
+      EXPECT_EQ(za.radius_max_m, zb.radius_max_m);
+      EXPECT_EQ(za.depth_min_m, zb.depth_min_m);
+      EXPECT_EQ(za.depth_max_m, zb.depth_max_m);
+      EXPECT_EQ(za.diameter_m, zb.diameter_m);
+      ASSERT_EQ(za.size_distribution.size(), zb.size_distribution.size());
+      for (std::size_t k = 0; k < za.size_distribution.size(); ++k) {
+        EXPECT_EQ(za.size_distribution[k].d_min_m, zb.size_distribution[k].d_min_m);
+        EXPECT_EQ(za.size_distribution[k].d_max_m, zb.size_distribution[k].d_max_m);
+        EXPECT_EQ(za.size_distribution[k].mass_fraction, zb.size_distribution[k].mass_fraction);
+      }
+      EXPECT_EQ(za.material, zb.material);
+      EXPECT_EQ(za.count, zb.count);
+      EXPECT_EQ(za.ice_wt_pct, zb.ice_wt_pct);
+    }
+  }
 }
 
 TEST(ScenarioLoader, DefaultsAppliedWhenKeysOmitted) {
@@ -666,6 +722,248 @@ csv = "bed.csv"
   // The minimal generated case, with its default temperature.
   const Scenario minimal = load(kMinimal);
   expect_same_settings(minimal, load(resolved_toml(minimal)));
+}
+
+// A sample to prepare: one zone, everything else by default.
+constexpr std::string_view kSampleMinimal = R"(
+[[material]]
+name = "soil"
+
+[[material]]
+name = "steel"
+
+[[interaction]]
+materials = ["soil", "soil"]
+
+[[interaction]]
+materials = ["soil", "steel"]
+
+[sample]
+wall_material = "steel"
+
+[[sample.zone]]
+radius_max_m = 0.035
+diameter_m = 0.001
+material = "soil"
+)";
+
+// Every [sample] key, with a size distribution and a temperature profile.
+constexpr std::string_view kSampleFull = R"(
+[[material]]
+name = "soil"
+
+[[material]]
+name = "coarse"
+density_kg_m3 = 2900.0
+
+[[material]]
+name = "steel"
+
+[[material]]
+name = "brass"
+
+[[interaction]]
+materials = ["soil", "soil"]
+
+[[interaction]]
+materials = ["soil", "coarse"]
+
+[[interaction]]
+materials = ["coarse", "coarse"]
+
+[[interaction]]
+materials = ["soil", "steel"]
+
+[[interaction]]
+materials = ["coarse", "steel"]
+
+[[interaction]]
+materials = ["soil", "brass"]
+
+[[interaction]]
+materials = ["coarse", "brass"]
+
+[sample]
+container_radius_m = 0.03
+height_m = 0.1
+wall_material = "steel"
+temperature_profile = [[0.0, -196.0], [0.05, -190.3], [0.1, -180.7]]
+ice_wt_pct = 3.0
+seed = 9
+solid_fraction_estimate = 0.6
+insertion_solid_fraction = 0.25
+deposition = false
+confine_zones = false
+local_damping = 0.5
+settle_energy_ratio = 2e-4
+settle_force_ratio = 0.05
+settle_max_s = 0.2
+relax_min_s = 0.01
+relax_max_s = 0.07
+
+[sample.compaction]
+cycles = 3
+bulk_density_kg_m3 = 1750.0
+piston_speed_m_s = 0.1
+unload_speed_m_s = 0.02
+hold_s = 0.003
+max_pressure_pa = 5e5
+piston_material = "brass"
+
+[[sample.zone]]
+name = "fine"
+radius_max_m = 0.01
+depth_max_m = 0.04
+size_distribution = [[0.0008, 0.0012, 0.7], [0.0015, 0.002, 0.3]]
+material = "soil"
+count = 1200
+ice_wt_pct = 4.5
+
+[[sample.zone]]
+name = "coarse"
+radius_min_m = 0.01
+radius_max_m = 0.03
+diameter_m = 0.0036
+material = "coarse"
+)";
+
+TEST(ScenarioSample, DefaultsAndThePaperScenario) {
+  const Scenario minimal = load(kSampleMinimal);
+  ASSERT_TRUE(minimal.sample.has_value());
+  const SampleSettings& s = *minimal.sample;
+  EXPECT_TRUE(s.from.empty());
+  EXPECT_EQ(s.container_radius_m, 0.035);
+  EXPECT_EQ(s.height_m, 0.13);
+  EXPECT_DOUBLE_EQ(s.temperature_k, -196.0 + 273.15);
+  EXPECT_EQ(s.solid_fraction_estimate, 0.58);
+  EXPECT_EQ(s.settle_energy_ratio, 1e-3);
+  EXPECT_EQ(s.settle_force_ratio, 2e-2);
+  EXPECT_TRUE(s.deposition);
+  EXPECT_TRUE(s.confine_zones);
+  EXPECT_EQ(s.compaction.cycles, 5);
+  EXPECT_EQ(s.compaction.target, CompactionTarget::kPressure);
+  EXPECT_EQ(s.compaction.pressure_pa, 2e4);
+  EXPECT_EQ(s.compaction.piston_material, "steel");
+  ASSERT_EQ(s.zones.size(), 1u);
+  EXPECT_EQ(s.zones[0].name, "zone0");
+  EXPECT_EQ(s.zones[0].depth_min_m, 0.0);
+  EXPECT_EQ(s.zones[0].depth_max_m, 0.13);
+  EXPECT_EQ(s.zones[0].count, 0);
+  EXPECT_TRUE(minimal.walls.empty());
+  EXPECT_FALSE(minimal.particles.generate.has_value());
+
+  const Scenario paper = load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/sample_paper.toml");
+  ASSERT_EQ(paper.sample->zones.size(), 2u);
+  EXPECT_EQ(paper.sample->zones[0].name, "core");
+  EXPECT_EQ(paper.sample->zones[0].radius_max_m, 0.010);
+  EXPECT_EQ(paper.sample->zones[0].diameter_m, 0.001);
+  EXPECT_EQ(paper.sample->zones[1].diameter_m, 0.0036);
+  EXPECT_EQ(paper.sample->compaction.cycles, 5);
+  EXPECT_NO_THROW(load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/sample_small.toml"));
+}
+
+TEST(ScenarioSample, FullSampleReadsEveryKey) {
+  const Scenario scenario = load(kSampleFull);
+  const SampleSettings& s = *scenario.sample;
+  ASSERT_EQ(s.temperature_profile_k.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.temperature_profile_k[1].second, -190.3 + 273.15);
+  EXPECT_EQ(s.compaction.target, CompactionTarget::kBulkDensity);
+  EXPECT_EQ(s.compaction.bulk_density_kg_m3, 1750.0);
+  EXPECT_EQ(s.compaction.piston_material, "brass");
+  EXPECT_FALSE(s.deposition);
+  ASSERT_EQ(s.zones.size(), 2u);
+  EXPECT_EQ(s.zones[0].depth_max_m, 0.04);
+  ASSERT_EQ(s.zones[0].size_distribution.size(), 2u);
+  EXPECT_EQ(s.zones[0].size_distribution[1].d_min_m, 0.0015);
+  EXPECT_EQ(s.zones[0].ice_wt_pct, 4.5);
+  EXPECT_EQ(s.zones[1].ice_wt_pct, 3.0);  // the sample's
+  EXPECT_EQ(s.zones[1].depth_max_m, 0.1);
+}
+
+TEST(ScenarioSample, ErrorsNameKeyAndLine) {
+  const std::string base(kSampleMinimal);
+  const auto with = [&](std::string_view from, std::string_view to) {
+    std::string text = base;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  EXPECT_TRUE(contains(error_of(with("diameter_m = 0.001", "diameter_mm = 1.0")),
+                       "test.toml:19: sample.zone[0].diameter_mm: unknown key"));
+  EXPECT_TRUE(contains(error_of(with("diameter_m = 0.001", "")),
+                       "sample.zone[0].diameter_m: missing (required unless size_distribution"));
+  EXPECT_TRUE(
+      contains(error_of(with("diameter_m = 0.001",
+                             "diameter_m = 0.001\nsize_distribution = [[0.001, 0.002, 1.0]]")),
+               "give diameter_m or size_distribution, not both"));
+  EXPECT_TRUE(contains(error_of(with("diameter_m = 0.001",
+                                     "size_distribution = [[0.001, 0.002, 40], [0.002, "
+                                     "0.003, 60]]")),
+                       "sample.zone[0].size_distribution[0][2]: must be in (0, 1]"));
+  EXPECT_TRUE(contains(error_of(with("diameter_m = 0.001",
+                                     "size_distribution = [[0.001, 0.002, 0.4], [0.002, "
+                                     "0.003, 0.5]]")),
+                       "the mass fractions must sum to 1 (got 0.9)"));
+  EXPECT_TRUE(contains(error_of(with("radius_max_m = 0.035", "radius_max_m = 0.04")),
+                       "test.toml:18: sample.zone[0].radius_max_m: must be <= "
+                       "sample.container_radius_m (0.035)"));
+  EXPECT_TRUE(contains(error_of(base + "\n[[sample.zone]]\nradius_min_m = 0.01\nradius_max_m = "
+                                       "0.02\ndiameter_m = 0.002\nmaterial = \"soil\"\n"),
+                       "sample.zone[1]: overlaps sample.zone[0] (\"zone0\")"));
+  EXPECT_TRUE(contains(error_of(with("wall_material = \"steel\"", "wall_material = \"iron\"")),
+                       "test.toml:15: sample.wall_material: no [[material]] named \"iron\""));
+  EXPECT_TRUE(contains(error_of(base + "\n[sample.compaction]\npressure_pa = 1e4\n"
+                                       "bulk_density_kg_m3 = 1700.0\n"),
+                       "give pressure_pa or bulk_density_kg_m3, not both"));
+  EXPECT_TRUE(contains(error_of(with("wall_material = \"steel\"",
+                                     "wall_material = \"steel\"\ntemperature_c = -196.0\n"
+                                     "temperature_profile = [[0.0, -196.0], [0.1, -180.0]]")),
+                       "give temperature_c or temperature_profile, not both"));
+  EXPECT_TRUE(contains(
+      error_of(with("wall_material = \"steel\"",
+                    "wall_material = \"steel\"\ntemperature_profile = [[0.1, -196.0], [0.0, "
+                    "-180.0]]")),
+      "sample.temperature_profile[1][0]: heights must be strictly ascending"));
+  EXPECT_TRUE(contains(error_of(with("[[interaction]]\nmaterials = [\"soil\", \"steel\"]", "")),
+                       "test.toml:14: sample.wall_material: particles of zone \"zone0\" touch "
+                       "the container, but no [[interaction]] has materials = [\"soil\", "
+                       "\"steel\"]"));
+  EXPECT_TRUE(contains(error_of(base + "\n[particles]\ncsv = \"x.csv\"\n"),
+                       "sample: give either [particles] or [sample], not both"));
+  EXPECT_TRUE(contains(error_of(base + "\n[[wall]]\ntype = \"plane\"\nmaterial = \"steel\"\n"),
+                       "wall: a scenario that prepares a [sample] gets its walls from [sample]"));
+  EXPECT_TRUE(contains(error_of(base.substr(0, base.find("[sample]"))),
+                       "missing a particle source: [particles] or [sample]"));
+}
+
+TEST(ScenarioSample, FromNeedsAnExistingFileAndNothingElse) {
+  const fs::path dir = test_dir();
+  const std::string head =
+      std::string(kMinimal).substr(0, std::string(kMinimal).find("[particles"));
+  EXPECT_TRUE(contains(error_of(head + "[sample]\nfrom = \"missing.ckpt\"\n", {}, dir),
+                       "sample.from: file not found: " + (dir / "missing.ckpt").string()));
+  write_file(dir / "bed.ckpt", "x");
+  EXPECT_TRUE(contains(error_of(head + "[sample]\nfrom = \"bed.ckpt\"\nheight_m = 0.1\n", {}, dir),
+                       "sample.height_m: unknown key (allowed with from: from)"));
+  const Scenario scenario =
+      load_scenario_string(head + "[sample]\nfrom = \"bed.ckpt\"\n", "test.toml", dir);
+  EXPECT_EQ(scenario.sample->from, dir / "bed.ckpt");
+  EXPECT_TRUE(scenario.sample->zones.empty());
+  // The resolved scenario keeps the absolute path and reloads to it.
+  expect_same_settings(scenario, load(resolved_toml(scenario)));
+}
+
+TEST(ScenarioSample, ResolvedRoundTripAndOverrides) {
+  for (const std::string_view text : {kSampleMinimal, kSampleFull}) {
+    const Scenario scenario = load(text);
+    const std::string resolved = resolved_toml(scenario);
+    expect_same_settings(scenario, load(resolved));
+    EXPECT_EQ(resolved, resolved_toml(load(resolved)));
+  }
+  const Scenario overridden =
+      load(kSampleMinimal, {"sample.compaction.cycles=2", "sample.zone.0.diameter_m=0.002"});
+  EXPECT_EQ(overridden.sample->compaction.cycles, 2);
+  EXPECT_EQ(overridden.sample->zones[0].diameter_m, 0.002);
 }
 
 }  // namespace

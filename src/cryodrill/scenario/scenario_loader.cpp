@@ -328,6 +328,16 @@ class TableReader {
     return to_integer(origins_, require(key), key_path(key), minimum, maximum);
   }
 
+  bool boolean(std::string_view key, bool fallback) const {
+    const toml::node* node = find(key);
+    if (node == nullptr)
+      return fallback;
+    const auto* value = node->as_boolean();
+    if (value == nullptr)
+      fail(origins_.where(*node), key_path(key), "expected a boolean, got " + type_name(*node));
+    return value->get();
+  }
+
   std::string required_string(std::string_view key) const {
     return to_string(origins_, require(key), key_path(key));
   }
@@ -713,6 +723,304 @@ ParticleSourceSettings read_particles(const TableReader& reader,
   return particles;
 }
 
+// Rows of numbers [[a, b, ...], ...]: at least `min_rows`, each of `width`
+// numbers; `describe` names the columns for messages ("[height_m, temperature_c]").
+const toml::array& to_rows(const Origins& origins, const toml::node& node, const std::string& path,
+                           std::size_t min_rows, std::string_view describe) {
+  const toml::array* rows = node.as_array();
+  if (rows == nullptr)
+    fail(origins.where(node), path,
+         fmt::format("expected an array of {} rows, got {}", describe, type_name(node)));
+  if (rows->size() < min_rows)
+    fail(origins.where(node), path,
+         fmt::format("needs at least {} row{} {}, got {}", min_rows, min_rows == 1 ? "" : "s",
+                     describe, rows->size()));
+  return *rows;
+}
+
+// temperature_profile = [[height_m, temperature_c], ...]: at least two rows,
+// heights strictly ascending; returned with temperatures in K.
+std::vector<std::pair<double, double>> read_temperature_profile(const Origins& origins,
+                                                                const toml::node& node,
+                                                                const std::string& path) {
+  const toml::array& rows = to_rows(origins, node, path, 2, "[height_m, temperature_c]");
+  std::vector<std::pair<double, double>> profile_k;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string row_path = fmt::format("{}[{}]", path, i);
+    const toml::array& row =
+        to_array(origins, rows[i], row_path, 2, "numbers [height_m, temperature_c]");
+    const double height = to_number(origins, row[0], row_path + "[0]", kAnyNumber);
+    const double temperature_c = to_number(origins, row[1], row_path + "[1]", kAboveAbsoluteZero);
+    if (!profile_k.empty() && !(height > profile_k.back().first)) {
+      fail(origins.where(row[0]), row_path + "[0]",
+           "heights must be strictly ascending (more than the row before)");
+    }
+    profile_k.emplace_back(height, temperature_c + kCelsiusToKelvin);
+  }
+  return profile_k;
+}
+
+// size_distribution = [[d_min_m, d_max_m, mass_fraction], ...]: diameters > 0,
+// d_max_m >= d_min_m, fractions in (0, 1] summing to 1.
+std::vector<SizeBin> read_size_distribution(const Origins& origins, const toml::node& node,
+                                            const std::string& path) {
+  const toml::array& rows = to_rows(origins, node, path, 1, "[d_min_m, d_max_m, mass_fraction]");
+  std::vector<SizeBin> bins;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string row_path = fmt::format("{}[{}]", path, i);
+    const toml::array& row =
+        to_array(origins, rows[i], row_path, 3, "numbers [d_min_m, d_max_m, mass_fraction]");
+    SizeBin bin;
+    bin.d_min_m = to_number(origins, row[0], row_path + "[0]", kPositive);
+    bin.d_max_m = to_number(origins, row[1], row_path + "[1]", kPositive);
+    if (bin.d_max_m < bin.d_min_m)
+      fail(origins.where(row[1]), row_path + "[1]",
+           fmt::format("must be >= d_min_m ({})", bin.d_min_m));
+    bin.mass_fraction = to_number(origins, row[2], row_path + "[2]", {0.0, false, 1.0, true});
+    sum += bin.mass_fraction;
+    bins.push_back(bin);
+  }
+  if (std::abs(sum - 1.0) > 1e-6)
+    fail(
+        origins.where(node), path,
+        fmt::format("the mass fractions must sum to 1 (got {}); give fractions, not percent", sum));
+  return bins;
+}
+
+SampleZoneSettings read_sample_zone(const Origins& origins, const toml::table& table,
+                                    const std::string& path, const SampleSettings& sample,
+                                    std::size_t index,
+                                    const std::vector<MaterialSettings>& materials) {
+  const TableReader reader(origins, table, path,
+                           {"name", "radius_min_m", "radius_max_m", "depth_min_m", "depth_max_m",
+                            "diameter_m", "size_distribution", "material", "count", "ice_wt_pct"});
+  SampleZoneSettings zone;
+  if (reader.find("name") != nullptr) {
+    // Zone names appear in reports and CSV files, so they are kept simple too.
+    zone.name = reader.required_string("name");
+    const bool bad_char = std::any_of(zone.name.begin(), zone.name.end(), [](char c) {
+      return c == ',' || c == '"' || std::isspace(static_cast<unsigned char>(c)) != 0;
+    });
+    if (zone.name.empty() || bad_char)
+      fail(origins.where(*reader.find("name")), reader.key_path("name"),
+           fmt::format("{} is not a zone name (non-empty, no commas, quotes or spaces)",
+                       quote(zone.name)));
+  } else {
+    zone.name = fmt::format("zone{}", index);
+  }
+
+  // The band: centres between two radii and two depths below the nominal top.
+  zone.radius_min_m = reader.number("radius_min_m", 0.0, kNonNegative);
+  zone.radius_max_m = reader.required_number("radius_max_m", kPositive);
+  if (!(zone.radius_max_m > zone.radius_min_m))
+    fail(origins.where(*reader.find("radius_max_m")), reader.key_path("radius_max_m"),
+         fmt::format("must be > radius_min_m ({})", zone.radius_min_m));
+  if (zone.radius_max_m > sample.container_radius_m)
+    fail(origins.where(*reader.find("radius_max_m")), reader.key_path("radius_max_m"),
+         fmt::format("must be <= sample.container_radius_m ({})", sample.container_radius_m));
+  zone.depth_min_m = reader.number("depth_min_m", 0.0, kNonNegative);
+  zone.depth_max_m = reader.number("depth_max_m", sample.height_m, kPositive);
+  const toml::node* depth_max = reader.find("depth_max_m");
+  const std::string depth_where = depth_max ? origins.where(*depth_max) : reader.where();
+  if (!(zone.depth_max_m > zone.depth_min_m))
+    fail(depth_where, reader.key_path("depth_max_m"),
+         fmt::format("must be > depth_min_m ({})", zone.depth_min_m));
+  if (zone.depth_max_m > sample.height_m)
+    fail(depth_where, reader.key_path("depth_max_m"),
+         fmt::format("must be <= sample.height_m ({})", sample.height_m));
+
+  // The sizes: one diameter or a distribution, not both.
+  const toml::node* distribution = reader.find("size_distribution");
+  if (distribution != nullptr) {
+    if (reader.find("diameter_m") != nullptr)
+      fail(origins.where(*distribution), reader.key_path("size_distribution"),
+           "give diameter_m or size_distribution, not both");
+    zone.size_distribution =
+        read_size_distribution(origins, *distribution, reader.key_path("size_distribution"));
+  } else {
+    if (reader.find("diameter_m") == nullptr)
+      fail(reader.where(), reader.key_path("diameter_m"),
+           "missing (required unless size_distribution is given)");
+    zone.diameter_m = reader.required_number("diameter_m", kPositive);
+  }
+
+  // Every sphere must fit: inside the container at the band's inner radius,
+  // and below the nominal height.
+  double largest = zone.diameter_m;
+  for (const SizeBin& bin : zone.size_distribution)
+    largest = std::max(largest, bin.d_max_m);
+  const std::string size_key = distribution ? "size_distribution" : "diameter_m";
+  const std::string size_where = origins.where(*reader.find(size_key));
+  if (zone.radius_min_m + 0.5 * largest > sample.container_radius_m)
+    fail(size_where, reader.key_path(size_key),
+         fmt::format("a sphere of {} m does not fit between radius_min_m and the container",
+                     largest));
+  if (largest > sample.height_m)
+    fail(size_where, reader.key_path(size_key),
+         fmt::format("a sphere of {} m is taller than sample.height_m", largest));
+
+  zone.material = read_material_reference(reader, "material", materials);
+  zone.count = static_cast<int>(reader.integer("count", 0, 0, kIntMax));
+  zone.ice_wt_pct = reader.number("ice_wt_pct", sample.ice_wt_pct, {0.0, true, 100.0, false});
+  return zone;
+}
+
+CompactionSettings read_compaction(const Origins& origins, const toml::table& table,
+                                   const std::string& path, const SampleSettings& sample,
+                                   const std::vector<MaterialSettings>& materials) {
+  const TableReader reader(origins, table, path,
+                           {"cycles", "pressure_pa", "bulk_density_kg_m3", "piston_speed_m_s",
+                            "unload_speed_m_s", "hold_s", "max_pressure_pa", "piston_material"});
+  CompactionSettings compaction;
+  compaction.cycles = static_cast<int>(reader.integer("cycles", compaction.cycles, 0, kIntMax));
+
+  // The target: a pressure or a bulk density, not both.
+  const toml::node* density = reader.find("bulk_density_kg_m3");
+  if (density != nullptr) {
+    if (reader.find("pressure_pa") != nullptr)
+      fail(origins.where(*density), reader.key_path("bulk_density_kg_m3"),
+           "give pressure_pa or bulk_density_kg_m3, not both");
+    compaction.target = CompactionTarget::kBulkDensity;
+    compaction.bulk_density_kg_m3 = reader.required_number("bulk_density_kg_m3", kPositive);
+  } else {
+    compaction.pressure_pa = reader.number("pressure_pa", compaction.pressure_pa, kPositive);
+  }
+  compaction.piston_speed_m_s =
+      reader.number("piston_speed_m_s", compaction.piston_speed_m_s, kPositive);
+  compaction.unload_speed_m_s =
+      reader.number("unload_speed_m_s", compaction.unload_speed_m_s, kPositive);
+  compaction.hold_s = reader.number("hold_s", compaction.hold_s, kNonNegative);
+  compaction.max_pressure_pa =
+      reader.number("max_pressure_pa", compaction.max_pressure_pa, kPositive);
+  if (compaction.target == CompactionTarget::kPressure &&
+      !(compaction.pressure_pa < compaction.max_pressure_pa)) {
+    const toml::node* node = reader.find("pressure_pa");
+    fail(node ? origins.where(*node) : reader.where(), reader.key_path("pressure_pa"),
+         fmt::format("must be < max_pressure_pa ({})", compaction.max_pressure_pa));
+  }
+  compaction.piston_material = reader.find("piston_material") != nullptr
+                                   ? read_material_reference(reader, "piston_material", materials)
+                                   : sample.wall_material;
+  return compaction;
+}
+
+// [sample]: `from = "SAMPLE.ckpt"` alone, or the description of a sample to prepare.
+SampleSettings read_sample(const Origins& origins, const toml::table& table,
+                           const std::filesystem::path& base_dir,
+                           const std::vector<MaterialSettings>& materials) {
+  static const toml::table kEmptyTable;
+  SampleSettings sample;
+  if (const toml::node* from = table.get("from")) {
+    // A prepared sample: the checkpoint must exist (it is read when the
+    // simulation is built, which checks it against the materials).
+    const TableReader reader(origins, table, "sample", {"from"}, "with from");
+    const std::string text = to_string(origins, *from, "sample.from");
+    if (text.empty())
+      fail(origins.where(*from), "sample.from", "must not be empty");
+    std::error_code error;
+    std::filesystem::path path = std::filesystem::path(text);
+    if (path.is_relative())
+      path = base_dir / path;
+    path = std::filesystem::absolute(path, error).lexically_normal();
+    if (error || !std::filesystem::is_regular_file(path, error))
+      fail(origins.where(*from), "sample.from", fmt::format("file not found: {}", path.string()));
+    sample.from = path;
+    return sample;
+  }
+
+  const TableReader reader(origins, table, "sample",
+                           {"from",
+                            "container_radius_m",
+                            "height_m",
+                            "wall_material",
+                            "temperature_c",
+                            "temperature_profile",
+                            "ice_wt_pct",
+                            "seed",
+                            "solid_fraction_estimate",
+                            "insertion_solid_fraction",
+                            "deposition",
+                            "confine_zones",
+                            "local_damping",
+                            "settle_energy_ratio",
+                            "settle_force_ratio",
+                            "settle_max_s",
+                            "relax_min_s",
+                            "relax_max_s",
+                            "zone",
+                            "compaction"});
+  sample.container_radius_m =
+      reader.number("container_radius_m", sample.container_radius_m, kPositive);
+  sample.height_m = reader.number("height_m", sample.height_m, kPositive);
+  sample.wall_material = read_material_reference(reader, "wall_material", materials);
+
+  // Initial temperature: uniform or a profile over height, not both.
+  if (const toml::node* profile = reader.find("temperature_profile")) {
+    if (reader.find("temperature_c") != nullptr)
+      fail(origins.where(*profile), "sample.temperature_profile",
+           "give temperature_c or temperature_profile, not both");
+    sample.temperature_profile_k =
+        read_temperature_profile(origins, *profile, "sample.temperature_profile");
+  } else {
+    sample.temperature_k =
+        reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
+  }
+  sample.ice_wt_pct = reader.number("ice_wt_pct", sample.ice_wt_pct, {0.0, true, 100.0, false});
+  sample.seed = static_cast<std::uint64_t>(reader.integer("seed", 1, 0, kInt64Max));
+
+  // Filling and settling.
+  sample.solid_fraction_estimate = reader.number(
+      "solid_fraction_estimate", sample.solid_fraction_estimate, {0.0, false, 0.74, true});
+  sample.insertion_solid_fraction = reader.number(
+      "insertion_solid_fraction", sample.insertion_solid_fraction, {0.0, false, 0.38, true});
+  sample.deposition = reader.boolean("deposition", sample.deposition);
+  sample.confine_zones = reader.boolean("confine_zones", sample.confine_zones);
+  sample.local_damping =
+      reader.number("local_damping", sample.local_damping, {0.0, true, 1.0, false});
+  sample.settle_energy_ratio =
+      reader.number("settle_energy_ratio", sample.settle_energy_ratio, kPositive);
+  sample.settle_force_ratio =
+      reader.number("settle_force_ratio", sample.settle_force_ratio, kPositive);
+  sample.settle_max_s = reader.number("settle_max_s", sample.settle_max_s, kPositive);
+  sample.relax_min_s = reader.number("relax_min_s", sample.relax_min_s, kNonNegative);
+  sample.relax_max_s = reader.number("relax_max_s", sample.relax_max_s, kPositive);
+  if (sample.relax_max_s < sample.relax_min_s) {
+    const toml::node* node = reader.find("relax_max_s");
+    fail(node ? origins.where(*node) : reader.where(), "sample.relax_max_s",
+         fmt::format("must be >= relax_min_s ({})", sample.relax_min_s));
+  }
+
+  // [[sample.zone]]: at least one, names unique, bands disjoint.
+  const std::vector<const toml::table*> zones = reader.array_of_tables("zone");
+  if (zones.empty())
+    fail(reader.where(), "sample.zone", "at least one [[sample.zone]] is required");
+  for (std::size_t i = 0; i < zones.size(); ++i) {
+    const std::string path = fmt::format("sample.zone[{}]", i);
+    SampleZoneSettings zone = read_sample_zone(origins, *zones[i], path, sample, i, materials);
+    for (std::size_t j = 0; j < sample.zones.size(); ++j) {
+      const SampleZoneSettings& other = sample.zones[j];
+      if (other.name == zone.name)
+        fail(origins.where(*zones[i]), path + ".name",
+             fmt::format("duplicate zone name {} (also sample.zone[{}])", quote(zone.name), j));
+      const bool radii_overlap =
+          zone.radius_min_m < other.radius_max_m && other.radius_min_m < zone.radius_max_m;
+      const bool depths_overlap =
+          zone.depth_min_m < other.depth_max_m && other.depth_min_m < zone.depth_max_m;
+      if (radii_overlap && depths_overlap)
+        fail(origins.where(*zones[i]), path,
+             fmt::format("overlaps sample.zone[{}] ({}): zones must be disjoint bands", j,
+                         quote(other.name)));
+    }
+    sample.zones.push_back(std::move(zone));
+  }
+
+  const toml::table* compaction = reader.subtable("compaction");
+  sample.compaction = read_compaction(origins, compaction ? *compaction : kEmptyTable,
+                                      "sample.compaction", sample, materials);
+  return sample;
+}
+
 // Every pair of materials that can touch needs an [[interaction]]: particle
 // materials with each other and with every wall material. Particle materials
 // are generate.material, or for a CSV source every declared material that no
@@ -769,12 +1077,41 @@ void check_touching_pairs(const Scenario& scenario, const Place& particle_place,
   }
 }
 
+// The pairs a sample being prepared needs: zone materials with each other,
+// and with the container's and the piston's materials.
+void check_sample_pairs(const Scenario& scenario, const std::vector<Place>& zone_places,
+                        const Place& wall_place, const Place& piston_place) {
+  std::set<std::pair<std::string, std::string>> declared;
+  for (const InteractionSettings& interaction : scenario.interactions)
+    declared.insert(std::minmax(interaction.material_a, interaction.material_b));
+  const auto require = [&](const std::string& a, const std::string& b, const Place& place,
+                           std::string_view what) {
+    if (declared.count(std::minmax(a, b)) == 0)
+      fail(place.where, place.path,
+           fmt::format("{}, but no [[interaction]] has materials = [{}, {}]", what, quote(a),
+                       quote(b)));
+  };
+  const SampleSettings& sample = *scenario.sample;
+  for (std::size_t i = 0; i < sample.zones.size(); ++i) {
+    const std::string& material = sample.zones[i].material;
+    for (std::size_t j = 0; j <= i; ++j)
+      require(material, sample.zones[j].material, zone_places[i],
+              fmt::format("particles of zones {} and {} touch", quote(sample.zones[j].name),
+                          quote(sample.zones[i].name)));
+    require(material, sample.wall_material, wall_place,
+            fmt::format("particles of zone {} touch the container", quote(sample.zones[i].name)));
+    require(material, sample.compaction.piston_material, piston_place,
+            fmt::format("particles of zone {} touch the piston", quote(sample.zones[i].name)));
+  }
+}
+
 Scenario read_scenario(const Origins& origins, const toml::table& root,
                        const std::filesystem::path& base_dir) {
   static const toml::table kEmptyTable;
-  const TableReader reader(origins, root, "",
-                           {"simulation", "output", "material", "interaction", "wall", "particles"},
-                           "at the top level");
+  const TableReader reader(
+      origins, root, "",
+      {"simulation", "output", "material", "interaction", "wall", "particles", "sample"},
+      "at the top level");
   Scenario scenario;
 
   // [simulation] and [output]: every key optional.
@@ -825,6 +1162,37 @@ Scenario read_scenario(const Origins& origins, const toml::table& root,
     const std::string path = fmt::format("wall[{}]", i);
     scenario.walls.push_back(read_wall(origins, *walls[i], path, scenario.materials));
     wall_places.push_back({origins.where(*walls[i]->get("material")), path + ".material"});
+  }
+
+  // The particles: [particles] or [sample], exactly one.
+  const toml::table* sample = reader.subtable("sample");
+  if (sample != nullptr && reader.find("particles") != nullptr)
+    fail(origins.where(*sample), "sample", "give either [particles] or [sample], not both");
+  if (sample == nullptr && reader.find("particles") == nullptr)
+    fail(reader.where(), "particles",
+         "missing a particle source: [particles] or [sample] (docs/scenario.md)");
+  if (sample != nullptr) {
+    scenario.sample = read_sample(origins, *sample, base_dir, scenario.materials);
+    if (!scenario.sample->from.empty())
+      return scenario;  // the pairs are checked against the sample's materials when it is loaded
+
+    // A sample to prepare brings its own container.
+    if (!walls.empty())
+      fail(origins.where(*walls.front()), "wall",
+           "a scenario that prepares a [sample] gets its walls from [sample] (a floor at z = 0 "
+           "and a cylinder of container_radius_m); remove [[wall]], or start from a prepared "
+           "sample with [sample] from");
+    std::vector<Place> zone_places;
+    const toml::array& zone_nodes = *sample->get("zone")->as_array();
+    for (std::size_t i = 0; i < zone_nodes.size(); ++i)
+      zone_places.push_back({origins.where(*zone_nodes[i].as_table()->get("material")),
+                             fmt::format("sample.zone[{}].material", i)});
+    const Place wall_place{origins.where(*sample->get("wall_material")), "sample.wall_material"};
+    const toml::node* piston = sample->at_path("compaction.piston_material").node();
+    const Place piston_place =
+        piston ? Place{origins.where(*piston), "sample.compaction.piston_material"} : wall_place;
+    check_sample_pairs(scenario, zone_places, wall_place, piston_place);
+    return scenario;
   }
 
   // [particles], then the pairs that touch.
@@ -979,6 +1347,84 @@ std::string format_vec2(double x, double y) {
   return fmt::format("[{}, {}]", format_number(x), format_number(y));
 }
 
+// [sample] with every key, in the file's units.
+std::string resolved_sample_toml(const SampleSettings& sample) {
+  std::string out;
+  const auto line = [&](std::string_view key, const std::string& value) {
+    out += fmt::format("{} = {}\n", key, value);
+  };
+  out += "\n[sample]\n";
+  if (!sample.from.empty()) {
+    line("from", quote(sample.from.string()));
+    return out;
+  }
+  line("container_radius_m", format_number(sample.container_radius_m));
+  line("height_m", format_number(sample.height_m));
+  line("wall_material", quote(sample.wall_material));
+  if (sample.temperature_profile_k.empty()) {
+    line("temperature_c", format_number(kelvin_to_celsius(sample.temperature_k)));
+  } else {
+    std::string rows;
+    for (const auto& [height, temperature_k] : sample.temperature_profile_k) {
+      if (!rows.empty())
+        rows += ", ";
+      rows += format_vec2(height, kelvin_to_celsius(temperature_k));
+    }
+    line("temperature_profile", "[" + rows + "]");
+  }
+  line("ice_wt_pct", format_number(sample.ice_wt_pct));
+  line("seed", fmt::format("{}", sample.seed));
+  line("solid_fraction_estimate", format_number(sample.solid_fraction_estimate));
+  line("insertion_solid_fraction", format_number(sample.insertion_solid_fraction));
+  line("deposition", sample.deposition ? "true" : "false");
+  line("confine_zones", sample.confine_zones ? "true" : "false");
+  line("local_damping", format_number(sample.local_damping));
+  line("settle_energy_ratio", format_number(sample.settle_energy_ratio));
+  line("settle_force_ratio", format_number(sample.settle_force_ratio));
+  line("settle_max_s", format_number(sample.settle_max_s));
+  line("relax_min_s", format_number(sample.relax_min_s));
+  line("relax_max_s", format_number(sample.relax_max_s));
+
+  const CompactionSettings& compaction = sample.compaction;
+  out += "\n[sample.compaction]\n";
+  line("cycles", fmt::format("{}", compaction.cycles));
+  if (compaction.target == CompactionTarget::kPressure) {
+    line("pressure_pa", format_number(compaction.pressure_pa));
+  } else {
+    line("bulk_density_kg_m3", format_number(compaction.bulk_density_kg_m3));
+  }
+  line("piston_speed_m_s", format_number(compaction.piston_speed_m_s));
+  line("unload_speed_m_s", format_number(compaction.unload_speed_m_s));
+  line("hold_s", format_number(compaction.hold_s));
+  line("max_pressure_pa", format_number(compaction.max_pressure_pa));
+  line("piston_material", quote(compaction.piston_material));
+
+  for (const SampleZoneSettings& zone : sample.zones) {
+    out += "\n[[sample.zone]]\n";
+    line("name", quote(zone.name));
+    line("radius_min_m", format_number(zone.radius_min_m));
+    line("radius_max_m", format_number(zone.radius_max_m));
+    line("depth_min_m", format_number(zone.depth_min_m));
+    line("depth_max_m", format_number(zone.depth_max_m));
+    if (zone.size_distribution.empty()) {
+      line("diameter_m", format_number(zone.diameter_m));
+    } else {
+      std::string rows;
+      for (const SizeBin& bin : zone.size_distribution) {
+        if (!rows.empty())
+          rows += ", ";
+        rows += fmt::format("[{}, {}, {}]", format_number(bin.d_min_m), format_number(bin.d_max_m),
+                            format_number(bin.mass_fraction));
+      }
+      line("size_distribution", "[" + rows + "]");
+    }
+    line("material", quote(zone.material));
+    line("count", fmt::format("{}", zone.count));
+    line("ice_wt_pct", format_number(zone.ice_wt_pct));
+  }
+  return out;
+}
+
 }  // namespace
 
 Scenario load_scenario_string(std::string_view text, const std::string& name,
@@ -1094,6 +1540,11 @@ std::string resolved_toml(const Scenario& scenario) {
     line("material", quote(wall.material));
     if (wall.temperature_k)
       line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
+  }
+
+  if (scenario.sample) {
+    out += resolved_sample_toml(*scenario.sample);
+    return out;
   }
 
   out += "\n[particles]\n";

@@ -92,13 +92,79 @@ struct ParticleSourceSettings {
   std::optional<GenerateSettings> generate;  // exactly one of csv / generate
 };
 
+// One row of a size distribution: diameters uniform in [d_min_m, d_max_m]
+// carrying `mass_fraction` of the zone's mass (paper Table 1).
+struct SizeBin {
+  double d_min_m = 0.0;
+  double d_max_m = 0.0;
+  double mass_fraction = 0.0;  // (0, 1]; the bins of a zone sum to 1
+};
+
+// [[sample.zone]]: a band of the sample by radius from the axis and by depth
+// below the nominal top (z = height_m), filled with one material.
+struct SampleZoneSettings {
+  std::string name;           // unique; default "zone<N>"
+  double radius_min_m = 0.0;  // of the particle centres, from the axis
+  double radius_max_m = 0.0;  // required, <= container_radius_m
+  double depth_min_m = 0.0;   // below z = height_m
+  double depth_max_m = 0.0;   // default height_m (down to the floor)
+  double diameter_m = 0.0;    // equal spheres; 0 when size_distribution is given
+  std::vector<SizeBin> size_distribution;
+  std::string material;
+  int count = 0;            // 0: derived from solid_fraction_estimate and the zone volume
+  double ice_wt_pct = 0.0;  // default [sample] ice_wt_pct
+};
+
+enum class CompactionTarget { kPressure, kBulkDensity };
+
+// [sample.compaction]: a rigid piston pressed `cycles` times.
+struct CompactionSettings {
+  int cycles = 5;  // the lab pressed each sample five times (paper section 3)
+  CompactionTarget target = CompactionTarget::kPressure;
+  double pressure_pa = 2.0e4;       // target mean pressure on the piston
+  double bulk_density_kg_m3 = 0.0;  // target bulk density under the piston
+  double piston_speed_m_s = 0.2;    // approach, servo and retreat speed
+  double unload_speed_m_s = 0.05;   // retreat speed of the last cycle
+  double hold_s = 0.005;            // time held at the target per cycle
+  double max_pressure_pa = 1.0e6;   // safety stop of every load
+  std::string piston_material;      // default wall_material
+};
+
+// [sample]: either a prepared sample to start from (`from`), or how to
+// prepare one (`cryodrill prepare`; docs/sample.md).
+struct SampleSettings {
+  std::filesystem::path from;  // absolute after loading; empty: generate
+
+  double container_radius_m = 0.035;
+  double height_m = 0.13;  // nominal height of the prepared bed
+  std::string wall_material;
+  double temperature_k = -196.0 + kCelsiusToKelvin;
+  // temperature_profile = [[height_m, temperature_c], ...]; stored in K. Empty: uniform.
+  std::vector<std::pair<double, double>> temperature_profile_k;
+  double ice_wt_pct = 0.0;
+  std::uint64_t seed = 1;
+  double solid_fraction_estimate = 0.58;   // sizes the zones whose count is 0
+  double insertion_solid_fraction = 0.30;  // random sequential insertion
+  bool deposition = true;                  // deposit the inserted spheres geometrically
+  bool confine_zones = true;   // zone membranes while the bed settles (docs/sample.md)
+  double local_damping = 0.7;  // [0, 1): Cundall's local damping while settling and compacting
+  double settle_energy_ratio = 1.0e-3;     // mean over particles of kinetic energy / (m g d)
+  double settle_force_ratio = 2.0e-2;      // mean |unbalanced force| / mean contact force
+  double settle_max_s = 0.3;
+  double relax_min_s = 0.005;
+  double relax_max_s = 0.5;
+  std::vector<SampleZoneSettings> zones;
+  CompactionSettings compaction;
+};
+
 struct Scenario {
   SimulationSettings simulation;
   OutputSettings output;
   std::vector<MaterialSettings> materials;
   std::vector<InteractionSettings> interactions;
   std::vector<WallSettings> walls;
-  ParticleSourceSettings particles;
+  ParticleSourceSettings particles;  // empty when `sample` is given
+  std::optional<SampleSettings> sample;
   std::filesystem::path source;  // the scenario file ("<built-in>" for strings)
 };
 

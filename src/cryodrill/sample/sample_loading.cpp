@@ -1,0 +1,135 @@
+#include "cryodrill/sample/sample_loading.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/sample/sample_particles.hpp"
+#include "cryodrill/sim/build.hpp"
+
+namespace cryodrill {
+
+namespace {
+
+const MaterialSettings& find_material(const Scenario& scenario, const std::string& name) {
+  for (const MaterialSettings& m : scenario.materials)
+    if (m.name == name)
+      return m;
+  throw std::runtime_error(fmt::format(
+      "{}: the sample's particles are of material \"{}\", which no [[material]] declares",
+      scenario.source.string(), name));
+}
+
+bool same_wall(const Wall& a, const Wall& b) {
+  return a.shape == b.shape && a.point == b.point && a.normal == b.normal && a.radius == b.radius &&
+         a.velocity == b.velocity && a.material == b.material && a.temperature == b.temperature;
+}
+
+}  // namespace
+
+std::string sample_mechanics_toml(const Scenario& scenario,
+                                  const std::vector<std::string>& particle_materials) {
+  const std::set<std::string> names(particle_materials.begin(), particle_materials.end());
+  std::string text;
+  for (const std::string& name : names) {
+    const MaterialSettings& m = find_material(scenario, name);
+    text += fmt::format(
+        "[[material]]\nname = \"{}\"\ndensity_kg_m3 = {}\nshear_modulus_pa = {}\n"
+        "poisson_ratio = {}\n\n",
+        name, m.density_kg_m3, m.shear_modulus_pa, m.poisson_ratio);
+  }
+  // Pairs in name order, each pair's names in order.
+  std::map<std::pair<std::string, std::string>, const InteractionSettings*> pairs;
+  for (const InteractionSettings& s : scenario.interactions)
+    if (names.count(s.material_a) && names.count(s.material_b))
+      pairs[std::minmax(s.material_a, s.material_b)] = &s;
+  for (const auto& [pair, s] : pairs)
+    text += fmt::format(
+        "[[interaction]]\nmaterials = [\"{}\", \"{}\"]\nfriction = {}\nrestitution = {}\n"
+        "rolling_friction = {}\n\n",
+        pair.first, pair.second, s->friction, s->restitution, s->rolling_friction);
+  return text;
+}
+
+std::uint64_t sample_settings_hash(const Scenario& scenario,
+                                   const std::vector<std::string>& particle_materials) {
+  return settings_hash(sample_mechanics_toml(scenario, particle_materials));
+}
+
+Simulation simulation_from_sample(const Scenario& scenario) {
+  if (!scenario.sample || scenario.sample->from.empty())
+    throw std::invalid_argument("simulation_from_sample needs a scenario with [sample] from");
+  const std::filesystem::path& path = scenario.sample->from;
+
+  // The checkpoint and its per-particle table.
+  CheckpointHeader header;
+  SimulationSnapshot snapshot = read_checkpoint(path, 0, &header);
+  const SampleParticleData data = read_sample_particles(sample_particles_path(path));
+  ParticleStore& particles = snapshot.particles;
+  if (data.size() != particles.size())
+    throw CheckpointError(
+        fmt::format("{}: {} particles, but {} has {} rows", path.string(), particles.size(),
+                    sample_particles_path(path).filename().string(), data.size()));
+
+  // The mechanics the sample was prepared with must be this scenario's.
+  std::vector<std::string> names = data.material;
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  const std::uint64_t expected = sample_settings_hash(scenario, names);
+  if (header.settings_hash != expected)
+    throw CheckpointError(fmt::format(
+        "{}: the sample was prepared with other particle mechanics (settings hash {:016x}, this "
+        "scenario gives {:016x}): the density, shear modulus and Poisson ratio of its materials "
+        "and their interactions' friction, restitution and rolling friction must be the same; "
+        "compare with \"hashed_settings\" in its sample_report.json",
+        path.string(), header.settings_hash, expected));
+
+  // Materials by name, then the walls of this scenario.
+  MaterialTable materials = build_material_table(scenario);
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    particles.material[i] = materials.find(data.material[data.row_of(particles.id[i])]);
+  std::vector<Wall> walls = build_walls(scenario, materials);
+  std::vector<bool> used(materials.size(), false);
+  for (int m : particles.material)
+    used[m] = true;
+  for (int a = 0; a < materials.size(); ++a) {
+    if (!used[a])
+      continue;
+    auto require = [&](int b, const char* what) {
+      if (!materials.pair(a, b).declared)
+        throw std::runtime_error(
+            fmt::format("{}: no [[interaction]] for materials \"{}\" and \"{}\" ({})",
+                        scenario.source.string(), materials[a].name, materials[b].name, what));
+    };
+    for (int b = 0; b < materials.size(); ++b)
+      if (used[b])
+        require(b, "particles of both touch");
+    for (const Wall& w : walls)
+      require(w.material, "particles touch a wall");
+  }
+
+  // The same walls: restore everything. Other walls: keep the particles and
+  // their pair history, start the wall contacts afresh.
+  const bool same_walls = walls.size() == snapshot.walls.size() &&
+                          std::equal(walls.begin(), walls.end(), snapshot.walls.begin(), same_wall);
+  Simulation sim(materials, particles, walls, simulation_config(scenario));
+  if (!same_walls) {
+    SimulationSnapshot fresh = sim.snapshot();
+    fresh.particles = std::move(snapshot.particles);
+    fresh.neighbors = std::move(snapshot.neighbors);
+    fresh.wall_tangential.assign(fresh.particles.size() * walls.size(), Vec3{});
+    fresh.wall_conductance.assign(fresh.particles.size() * walls.size(), 0.0);
+    snapshot = std::move(fresh);
+  }
+  snapshot.time_s = 0.0;
+  snapshot.step_count = 0;
+  snapshot.wall_heat_j = 0.0;
+  sim.restore(std::move(snapshot));
+  return sim;
+}
+
+}  // namespace cryodrill

@@ -1,0 +1,204 @@
+// Starting from a prepared sample: what the settings hash covers, material
+// remapping by name, and the two ways walls are taken (restored when they are
+// the checkpoint's, fresh otherwise).
+#include "cryodrill/sample/sample_loading.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/sample/sample_particles.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/build.hpp"
+
+namespace cryodrill {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Materials, interactions and walls shared by the tests; `extra` is appended.
+std::string scenario_text(const std::string& soil_extra, const std::string& walls,
+                          const std::string& tail) {
+  return R"(
+[[material]]
+name = "soil"
+)" + soil_extra +
+         R"(
+[[material]]
+name = "steel"
+density_kg_m3 = 7850.0
+shear_modulus_pa = 8.0e10
+
+[[interaction]]
+materials = ["soil", "soil"]
+friction = 0.48
+
+[[interaction]]
+materials = ["soil", "steel"]
+)" + walls +
+         tail;
+}
+
+const char* kWalls = R"(
+[[wall]]
+type = "plane"
+material = "steel"
+
+[[wall]]
+type = "cylinder"
+radius_m = 0.004
+material = "steel"
+)";
+
+const char* kFrom = R"(
+[sample]
+from = "bed.ckpt"
+)";
+
+// A small settled bed written as a prepared sample into `dir`.
+struct Written {
+  fs::path checkpoint;
+  SimulationSnapshot snapshot;
+};
+
+Written write_small_sample(const fs::path& dir) {
+  const Scenario scenario = load_scenario_string(scenario_text("", kWalls, R"(
+[particles.generate]
+count = 60
+diameter_m = 0.001
+material = "soil"
+region = { type = "cylinder", radius_m = 0.0035, z_min_m = 0.0, z_max_m = 0.006 }
+)"),
+                                                 "prep.toml", dir);
+  Simulation sim = build_simulation(scenario);
+  sim.run_until(0.01);
+  Written out;
+  out.checkpoint = dir / "bed.ckpt";
+  out.snapshot = sim.snapshot();
+  out.snapshot.time_s = 0.0;
+  out.snapshot.step_count = 0;
+  CheckpointHeader header;
+  header.settings_hash = sample_settings_hash(scenario, {"soil"});
+  header.label = "prepare";
+  write_checkpoint(out.checkpoint, header, out.snapshot);
+  SampleParticleData data;
+  for (std::uint32_t id = 0; id < 60; ++id) {
+    data.id.push_back(id);
+    data.zone.push_back(0);
+    data.material.push_back("soil");
+    data.ice_wt_pct.push_back(4.0);
+  }
+  write_sample_particles(sample_particles_path(out.checkpoint), data);
+  return out;
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "cryodrill_sample_loading" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(SampleLoading, SameWallsRestoreTheWholeState) {
+  const fs::path dir = scratch("same_walls");
+  const Written written = write_small_sample(dir);
+  const Scenario scenario = load_scenario_string(scenario_text("", kWalls, kFrom), "run.toml", dir);
+  const Simulation sim = simulation_from_sample(scenario);
+  const SimulationSnapshot s = sim.snapshot();
+  EXPECT_EQ(s.particles.position, written.snapshot.particles.position);
+  EXPECT_EQ(s.particles.velocity, written.snapshot.particles.velocity);
+  EXPECT_EQ(s.wall_tangential, written.snapshot.wall_tangential);
+  EXPECT_EQ(s.neighbors.tangential, written.snapshot.neighbors.tangential);
+  EXPECT_EQ(sim.time(), 0.0);
+}
+
+TEST(SampleLoading, OtherWallsKeepThePairHistoryAndStartTheWallsAfresh) {
+  const fs::path dir = scratch("other_walls");
+  const Written written = write_small_sample(dir);
+  const std::string cold_floor = R"(
+[[wall]]
+type = "plane"
+material = "steel"
+temperature_c = -196.0
+
+[[wall]]
+type = "cylinder"
+radius_m = 0.004
+material = "steel"
+)";
+  const Scenario scenario =
+      load_scenario_string(scenario_text("", cold_floor, kFrom), "run.toml", dir);
+  const Simulation sim = simulation_from_sample(scenario);
+  const SimulationSnapshot s = sim.snapshot();
+  EXPECT_EQ(s.particles.position, written.snapshot.particles.position);
+  EXPECT_EQ(s.neighbors.tangential, written.snapshot.neighbors.tangential);
+  ASSERT_EQ(s.wall_tangential.size(), written.snapshot.wall_tangential.size());
+  for (const Vec3& t : s.wall_tangential)
+    EXPECT_EQ(t, Vec3{});
+  ASSERT_EQ(sim.walls().size(), 2u);
+  EXPECT_TRUE(sim.walls()[0].temperature.has_value());
+}
+
+TEST(SampleLoading, MaterialsAreMatchedByName) {
+  const fs::path dir = scratch("by_name");
+  const Written written = write_small_sample(dir);
+  // steel declared first: soil is material 1 here, 0 in the sample.
+  const std::string text = R"(
+[[material]]
+name = "steel"
+density_kg_m3 = 7850.0
+shear_modulus_pa = 8.0e10
+
+[[material]]
+name = "soil"
+
+[[interaction]]
+materials = ["soil", "steel"]
+
+[[interaction]]
+materials = ["soil", "soil"]
+friction = 0.48
+)" + std::string(kWalls) + kFrom;
+  const Simulation sim = simulation_from_sample(load_scenario_string(text, "run.toml", dir));
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    EXPECT_EQ(sim.particles().material[i], 1);
+    EXPECT_EQ(sim.particles().mass[i], written.snapshot.particles.mass[i]);
+  }
+}
+
+TEST(SampleLoading, ThermalPropertiesMayDifferMechanicsMayNot) {
+  const fs::path dir = scratch("hash");
+  write_small_sample(dir);
+  // The ice-content cases change k and c: accepted.
+  EXPECT_NO_THROW(simulation_from_sample(load_scenario_string(
+      scenario_text("conductivity_w_mk = 6.2\nheat_capacity_j_kgk = 257.5\n", kWalls, kFrom),
+      "run.toml", dir)));
+  // Another shear modulus: refused, with the reason.
+  try {
+    simulation_from_sample(load_scenario_string(
+        scenario_text("shear_modulus_pa = 5.0e7\n", kWalls, kFrom), "run.toml", dir));
+    FAIL() << "expected a CheckpointError";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("other particle mechanics"), std::string::npos)
+        << e.what();
+  }
+  // Another friction between particles: refused too.
+  std::string text = scenario_text("", kWalls, kFrom);
+  text.replace(text.find("friction = 0.48"), 15, "friction = 0.30");
+  EXPECT_THROW(simulation_from_sample(load_scenario_string(text, "run.toml", dir)),
+               CheckpointError);
+}
+
+TEST(SampleLoading, MissingParticleTableIsAnError) {
+  const fs::path dir = scratch("no_table");
+  const Written written = write_small_sample(dir);
+  fs::remove(sample_particles_path(written.checkpoint));
+  EXPECT_THROW(simulation_from_sample(
+                   load_scenario_string(scenario_text("", kWalls, kFrom), "run.toml", dir)),
+               std::runtime_error);
+}
+
+}  // namespace
+}  // namespace cryodrill
