@@ -32,8 +32,9 @@ TEST(MaterialTable, PairConstantsAreMixedOnceAndSymmetric) {
 TEST(MaterialTable, DampingBetaFollowsRestitution) {
   EXPECT_EQ(damping_beta_from_restitution(1.0), 0.0);
   const double e = 0.5;
-  EXPECT_DOUBLE_EQ(damping_beta_from_restitution(e),
-                   std::log(e) / std::sqrt(std::log(e) * std::log(e) + std::numbers::pi * std::numbers::pi));
+  EXPECT_DOUBLE_EQ(
+      damping_beta_from_restitution(e),
+      std::log(e) / std::sqrt(std::log(e) * std::log(e) + std::numbers::pi * std::numbers::pi));
 }
 
 TEST(MaterialTable, HeatCapacityTableInterpolatesAndClamps) {

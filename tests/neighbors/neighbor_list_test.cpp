@@ -19,12 +19,15 @@ ParticleStore mixed_bed(const MaterialTable& materials) {
   region.radius_m = 0.015;
   region.min_m.z = 0.0;
   region.max_m.z = 0.02;
-  for (const Vec3& x : insert_spheres(region, 3000, 0.5e-3, 3)) p.add(materials, 0, 0.5e-3, x, 100.0);
+  for (const Vec3& x : insert_spheres(region, 3000, 0.5e-3, 3))
+    p.add(materials, 0, 0.5e-3, x, 100.0);
   region.min_m.z = 0.02;
   region.max_m.z = 0.04;
-  for (const Vec3& x : insert_spheres(region, 120, 1.8e-3, 4)) p.add(materials, 0, 1.8e-3, x, 100.0);
+  for (const Vec3& x : insert_spheres(region, 120, 1.8e-3, 4))
+    p.add(materials, 0, 1.8e-3, x, 100.0);
   // Squeeze the bed so particles overlap and pairs span the size levels.
-  for (Vec3& x : p.position) x.z *= 0.55;
+  for (Vec3& x : p.position)
+    x.z *= 0.55;
   return p;
 }
 

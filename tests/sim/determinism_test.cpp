@@ -17,13 +17,16 @@ Simulation make_bed() {
   region.radius_m = 0.012;
   region.min_m.z = 0.0;
   region.max_m.z = 0.012;
-  for (const Vec3& x : insert_spheres(region, 2500, 0.5e-3, 7)) p.add(materials, 0, 0.5e-3, x, 250.0);
+  for (const Vec3& x : insert_spheres(region, 2500, 0.5e-3, 7))
+    p.add(materials, 0, 0.5e-3, x, 250.0);
   region.min_m.z = 0.012;
   region.max_m.z = 0.03;
-  for (const Vec3& x : insert_spheres(region, 60, 1.8e-3, 8)) p.add(materials, 0, 1.8e-3, x, 300.0);
+  for (const Vec3& x : insert_spheres(region, 60, 1.8e-3, 8))
+    p.add(materials, 0, 1.8e-3, x, 300.0);
   // Random velocities, so that the particles collide from the first steps.
   SplitMix64 rng(9);
-  for (Vec3& v : p.velocity) v = {rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
+  for (Vec3& v : p.velocity)
+    v = {rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5};
   Wall cup;
   cup.shape = WallShape::kCylinder;
   cup.radius = 0.0125;
@@ -41,7 +44,8 @@ TEST(Determinism, SameStateHashForOneAndTwoThreads) {
     omp_set_num_threads(threads);
     Simulation sim = make_bed();
     const Diagnostics start = sim.diagnostics();
-    for (int s = 0; s < 2000; ++s) sim.step();
+    for (int s = 0; s < 2000; ++s)
+      sim.step();
     const Diagnostics end = sim.diagnostics();
     hashes[threads - 1] = sim.state_hash();
     contacts[threads - 1] = end.contacts;

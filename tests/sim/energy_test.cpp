@@ -20,7 +20,8 @@ double elastic_energy(const Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       const double overlap = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
-      if (overlap <= 0.0) continue;
+      if (overlap <= 0.0)
+        continue;
       const double r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
       energy += 8.0 / 15.0 * e_star * std::sqrt(r_star) * std::pow(overlap, 2.5);
     }
@@ -57,7 +58,8 @@ TEST(Energy, ElasticFrictionlessGasConservesMechanicalEnergy) {
   std::uint64_t contacts_seen = 0;
   for (int s = 0; s < 20000; ++s) {
     sim.step();
-    if (s % 50 == 0) contacts_seen += sim.diagnostics().contacts;
+    if (s % 50 == 0)
+      contacts_seen += sim.diagnostics().contacts;
   }
   // The gas must have collided for the check to mean anything.
   ASSERT_GT(contacts_seen, 100u);
@@ -71,7 +73,8 @@ TEST(Energy, DampedGasNeverGainsMechanicalEnergy) {
   double previous = mechanical_energy(sim);
   const double e0 = previous;
   for (int block = 0; block < 100; ++block) {
-    for (int s = 0; s < 200; ++s) sim.step();
+    for (int s = 0; s < 200; ++s)
+      sim.step();
     const double e = mechanical_energy(sim);
     // Allow the integrator's 1e-6 relative jitter on the elastic part.
     EXPECT_LE(e, previous * (1.0 + 1e-6)) << "block " << block;

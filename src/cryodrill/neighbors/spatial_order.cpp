@@ -10,7 +10,8 @@ std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& positions, dou
   const std::size_t n = positions.size();
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  if (n == 0) return order;
+  if (n == 0)
+    return order;
   Vec3 lo = positions[0], hi = lo;
   for (const Vec3& p : positions) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
@@ -25,7 +26,8 @@ std::vector<std::uint32_t> spatial_order(const std::vector<Vec3>& positions, dou
     return static_cast<std::uint64_t>(std::floor(x / cell_m));
   };
   std::uint64_t dims[3];
-  for (int k = 0; k < 3; ++k) dims[k] = static_cast<std::uint64_t>(extent[axes[k]] / cell_m) + 1;
+  for (int k = 0; k < 3; ++k)
+    dims[k] = static_cast<std::uint64_t>(extent[axes[k]] / cell_m) + 1;
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p = positions[i];

@@ -93,24 +93,7 @@ Simulation simulation_from_sample(const Scenario& scenario) {
   for (std::size_t i = 0; i < particles.size(); ++i)
     particles.material[i] = materials.find(data.material[data.row_of(particles.id[i])]);
   std::vector<Wall> walls = build_walls(scenario, materials);
-  std::vector<bool> used(materials.size(), false);
-  for (int m : particles.material)
-    used[m] = true;
-  for (int a = 0; a < materials.size(); ++a) {
-    if (!used[a])
-      continue;
-    auto require = [&](int b, const char* what) {
-      if (!materials.pair(a, b).declared)
-        throw std::runtime_error(
-            fmt::format("{}: no [[interaction]] for materials \"{}\" and \"{}\" ({})",
-                        scenario.source.string(), materials[a].name, materials[b].name, what));
-    };
-    for (int b = 0; b < materials.size(); ++b)
-      if (used[b])
-        require(b, "particles of both touch");
-    for (const Wall& w : walls)
-      require(w.material, "particles touch a wall");
-  }
+  require_interactions(scenario, materials, particles, walls);
 
   // The same walls: restore everything. Other walls: keep the particles and
   // their pair history, start the wall contacts afresh.

@@ -146,10 +146,10 @@ struct SampleSettings {
   double solid_fraction_estimate = 0.58;   // sizes the zones whose count is 0
   double insertion_solid_fraction = 0.30;  // random sequential insertion
   bool deposition = true;                  // deposit the inserted spheres geometrically
-  bool confine_zones = true;   // zone membranes while the bed settles (docs/sample.md)
+  bool confine_zones = true;               // zone membranes while the bed settles (docs/sample.md)
   double local_damping = 0.7;  // [0, 1): Cundall's local damping while settling and compacting
-  double settle_energy_ratio = 1.0e-3;     // mean over particles of kinetic energy / (m g d)
-  double settle_force_ratio = 2.0e-2;      // mean |unbalanced force| / mean contact force
+  double settle_energy_ratio = 1.0e-3;  // mean over particles of kinetic energy / (m g d)
+  double settle_force_ratio = 2.0e-2;   // mean |unbalanced force| / mean contact force
   double settle_max_s = 0.3;
   double relax_min_s = 0.005;
   double relax_max_s = 0.5;

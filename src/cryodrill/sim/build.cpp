@@ -82,12 +82,8 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   return c;
 }
 
-Simulation build_simulation(const Scenario& scenario) {
-  MaterialTable materials = build_material_table(scenario);
-  std::vector<Wall> walls = build_walls(scenario, materials);
-  ParticleStore particles = build_particles(scenario, materials);
-
-  // Every pair of materials that can touch needs an [[interaction]].
+void require_interactions(const Scenario& scenario, const MaterialTable& materials,
+                          const ParticleStore& particles, const std::vector<Wall>& walls) {
   std::vector<bool> used(materials.size(), false);
   for (int m : particles.material)
     used[m] = true;
@@ -106,6 +102,14 @@ Simulation build_simulation(const Scenario& scenario) {
     for (const Wall& w : walls)
       require(w.material, "particles touch a wall");
   }
+}
+
+Simulation build_simulation(const Scenario& scenario) {
+  MaterialTable materials = build_material_table(scenario);
+  std::vector<Wall> walls = build_walls(scenario, materials);
+  ParticleStore particles = build_particles(scenario, materials);
+
+  require_interactions(scenario, materials, particles, walls);
   return Simulation(std::move(materials), std::move(particles), std::move(walls),
                     simulation_config(scenario));
 }

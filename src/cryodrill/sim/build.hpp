@@ -12,6 +12,12 @@ std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& mat
 ParticleStore build_particles(const Scenario& scenario, const MaterialTable& materials);
 SimulationConfig simulation_config(const Scenario& scenario);
 
+// Throws std::runtime_error naming the scenario and both materials when a pair
+// of materials that can touch (two particle materials in use, or a particle
+// material and a wall's) has no [[interaction]].
+void require_interactions(const Scenario& scenario, const MaterialTable& materials,
+                          const ParticleStore& particles, const std::vector<Wall>& walls);
+
 // All of the above. Throws std::runtime_error (with the file and line for CSV
 // problems) when the particles cannot be made.
 Simulation build_simulation(const Scenario& scenario);
