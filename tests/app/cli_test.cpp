@@ -9,42 +9,23 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = 0;
-  std::string output;  // stdout and stderr together
-};
-
-Result cli(const std::string& arguments) {
-  const std::string command = std::string(CRYODRILL_CLI) + " " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  r.status = pclose(pipe);
-  return r;
-}
+using cryodrill::test::cli;
+using Result = cryodrill::test::CliResult;
 
 fs::path scratch(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("cryodrill_cli_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return cryodrill::test::scratch_dir("cli_" + name);
 }
-
 void write(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
+  cryodrill::test::write_text(path, text);
 }
-
 std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return cryodrill::test::read_text(path);
 }
 
 const char* kSmallBed = R"(

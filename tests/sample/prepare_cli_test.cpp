@@ -9,31 +9,17 @@
 #include <sstream>
 #include <string>
 
+#include "support/cli.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = 0;
-  std::string output;  // stdout and stderr together
-};
-
-Result cli(const std::string& arguments) {
-  const std::string command = std::string(CRYODRILL_CLI) + " " + arguments + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe))
-    r.output += buffer;
-  r.status = pclose(pipe);
-  return r;
-}
+using cryodrill::test::cli;
+using Result = cryodrill::test::CliResult;
 
 std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return cryodrill::test::read_text(path);
 }
 
 const char* kMaterials = R"(
