@@ -76,11 +76,6 @@ int main(int argc, char** argv) {
             "{} describes a sample to prepare: run `cryodrill prepare {} -o SAMPLE.ckpt`, then "
             "start a scenario from it with [sample] from = \"SAMPLE.ckpt\"",
             scenario_path, scenario_path));
-      if (scenario.sample)
-        throw std::runtime_error(
-            "cryodrill run cannot start from a prepared sample yet: build_simulation "
-            "(src/cryodrill/sim/build.cpp) has to hand [sample] from to "
-            "simulation_from_sample (docs/sample.md); `cryodrill check` loads it already");
       set_threads(threads, scenario);
       const cryodrill::RunReport report =
           cryodrill::run_scenario(scenario, {output_dir, &std::cerr});

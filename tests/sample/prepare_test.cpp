@@ -87,6 +87,13 @@ TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
   EXPECT_LT(r.prepared.unbalanced_force_ratio, settings.settle_force_ratio);
   // Hertz overlaps of a compacted bed stay small (under 2 % of a radius).
   EXPECT_LT(r.prepared.max_overlap_ratio, 0.02);
+  // Some core particles enter the periphery's voids (docs/sample.md), most
+  // stay; hardly a periphery sphere sinks into the core.
+  std::printf("outside their band: %zu of %zu core, %zu of %zu periphery\n",
+              r.prepared.zones[0].outside_band, r.prepared.zones[0].particles,
+              r.prepared.zones[1].outside_band, r.prepared.zones[1].particles);
+  EXPECT_LT(r.prepared.zones[0].outside_band, r.prepared.zones[0].particles / 5);
+  EXPECT_LE(r.prepared.zones[1].outside_band, r.prepared.zones[1].particles / 100);
 
   // Written: the checkpoint, its particle table and the report.
   const fs::path dir = fs::temp_directory_path() / "cryodrill_sample_prepare";
@@ -101,8 +108,9 @@ TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
         "\"max_overlap_ratio\"", "\"surface_height_mm\"", "\"wall_time_s\"", "\"zones\""})
     EXPECT_NE(json.find(key), std::string::npos) << key;
 
-  // Started from by a run in the same container, and left alone, the bed
-  // stays at rest: static equilibrium, not only a quiet moment.
+  // Started from by a run (no local damping, no membranes) in the same
+  // container with a cold wall, and left alone for 18 ms, the bed stays at
+  // rest and keeps its contacts: static equilibrium, not only a quiet moment.
   std::string text = read(CRYODRILL_SOURCE_DIR "/scenarios/sample_small.toml");
   text = text.substr(0, text.find("\n[sample]\n")) +
          "[[wall]]\ntype = \"plane\"\nmaterial = \"steel\"\n\n"
@@ -113,9 +121,13 @@ TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
   EXPECT_EQ(sim.particles().size(), r.prepared.particles);
   EXPECT_EQ(sim.time(), 0.0);
   const double gravity = norm(run.simulation.gravity_m_s2);
-  for (int k = 0; k < 2000; ++k)
+  const std::uint64_t contacts = sim.diagnostics().contacts;
+  for (int k = 0; k < 4000; ++k)
     sim.step();
   EXPECT_LT(kinetic_energy_ratio(sim, gravity), settings.settle_energy_ratio);
+  EXPECT_LT(unbalanced_force_ratio(sim, nullptr), settings.settle_force_ratio);
+  EXPECT_NEAR(static_cast<double>(sim.diagnostics().contacts), static_cast<double>(contacts),
+              0.02 * static_cast<double>(contacts));
 }
 
 }  // namespace

@@ -2,19 +2,21 @@
 // then geometric deposition.
 //
 // 1. Insertion. The zones' particles are placed at random, layer by layer
-//    from the floor up, in a column of the container tall enough that the
-//    column's solid fraction is insertion_solid_fraction (random sequential
-//    insertion of spheres saturates near 0.38: Torquato, Uche & Stillinger
-//    2006, Phys. Rev. E 74:061308). Each zone fills its band of radii, and its
+//    from the floor up, in a column of the container tall enough that every
+//    zone, in the part of its band its centres can reach, is at
+//    insertion_solid_fraction or looser (random sequential insertion of
+//    spheres saturates near 0.38: Torquato, Uche & Stillinger 2006, Phys.
+//    Rev. E 74:061308). Each zone fills its band of radii, and its
 //    band of depths stretched by the same factor as the column. Within a layer
 //    the largest spheres go first. A candidate is kept only if it overlaps no
 //    sphere and no wall.
 // 2. Deposition. Falling 40 % of the column's height under gravity would cost
 //    most of a preparation's simulated time (about 0.15 s for the paper's
 //    sample), so the spheres are first deposited geometrically, one at a time
-//    from the lowest up, onto the ones already deposited: each takes random,
-//    mostly downward steps and keeps those that overlap nothing, until no
-//    step of a hundredth of its radius is free (a Monte Carlo form of the
+//    from the lowest up, onto the ones already deposited: each falls straight
+//    down onto what lies below it, then rolls, trying random moves into the
+//    lower half-space and falling again after each that overlaps nothing,
+//    until 300 tries in a row have failed (a Monte Carlo form of the
 //    sequential deposition of Visscher & Bolsterli 1972, Nature 239:504,
 //    doi:10.1038/239504a0, whose rolling spheres pack at 0.58). Spheres only
 //    move down, keep their zone's band of radii, and never overlap; settling

@@ -111,6 +111,10 @@ BedMeasures measure_bed(const Simulation& sim, const SampleSettings& sample,
     zone[i] = zone_of_id[p.id[i]];
     ZoneMeasures& z = m.zones[zone[i]];
     ++z.particles;
+    const SampleZoneSettings& band = sample.zones[zone[i]];
+    const double rho = std::hypot(p.position[i].x, p.position[i].y);
+    if (rho > band.radius_max_m + p.radius[i] || rho < band.radius_min_m - p.radius[i])
+      ++z.outside_band;
     z.mean_diameter_m += 2.0 * p.radius[i];
     mass += p.mass[i];
     volume += 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];

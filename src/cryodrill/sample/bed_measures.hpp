@@ -38,6 +38,9 @@ struct ZoneMeasures {
   double mean_diameter_m = 0.0;
   double solid_fraction = 0.0;
   double coordination_number = 0.0;
+  // Particles whose centre lies more than a radius outside the zone's band
+  // of radii (small particles that entered a coarser zone's voids).
+  std::size_t outside_band = 0;
 };
 
 struct BedMeasures {

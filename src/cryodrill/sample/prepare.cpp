@@ -237,7 +237,6 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   // zone membranes while they are on.
   bool membranes = sample.confine_zones;
   bool damping = sample.local_damping > 0.0;
-  const ZoneMembranes held{&sample, &zone_of_id};
   const auto step = [&](Simulation& simulation) {
     simulation.step();
     if (damping)
@@ -382,12 +381,16 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   while (relaxed.time() - relax_t0 < sample.relax_max_s) {
     for (int k = 0; k < kCheckEvery; ++k)
       step(relaxed);
-    if (relaxed.time() - relax_t0 < sample.relax_min_s)
-      continue;
     const double energy = kinetic_energy_ratio(relaxed, gravity);
-    if (energy >= sample.settle_energy_ratio)
+    if (progress.due())
+      progress.line(
+          fmt::format("relaxing: t = {:.4f} s, kinetic energy ratio {:.2e} (until < "
+                      "{:.1e}), unbalanced force ratio {:.2e} (until < {:.1e})",
+                      relaxed.time() - relax_t0, energy, sample.settle_energy_ratio,
+                      unbalanced_force_ratio(relaxed, nullptr), sample.settle_force_ratio));
+    if (relaxed.time() - relax_t0 < sample.relax_min_s || energy >= sample.settle_energy_ratio)
       continue;
-    if (unbalanced_force_ratio(relaxed, membranes ? &held : nullptr) < sample.settle_force_ratio) {
+    if (unbalanced_force_ratio(relaxed, nullptr) < sample.settle_force_ratio) {
       report.relax_converged = true;
       break;
     }
@@ -400,7 +403,7 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   // Finish: measure, then set the bed at rest (what moves is below the
   // thresholds) with the initial temperatures at the final heights, at time 0.
   measure_start = omp_get_wtime();
-  report.prepared = measure_bed(relaxed, sample, zone_of_id, gravity, membranes);
+  report.prepared = measure_bed(relaxed, sample, zone_of_id, gravity, false);
   report.measure_wall_s += omp_get_wtime() - measure_start;
   ParticleStore& particles = relaxed.mutable_particles();
   for (std::size_t i = 0; i < particles.size(); ++i) {
@@ -441,6 +444,7 @@ std::string sample_report_json(const PreparedSample& sample, const Scenario& sce
                        {"mean_diameter_mm", 1e3 * z.mean_diameter_m},
                        {"solid_fraction", z.solid_fraction},
                        {"coordination_number", z.coordination_number},
+                       {"outside_band", z.outside_band},
                        {"ice_wt_pct", settings.zones[k].ice_wt_pct}});
     }
     return json{{"particles", m.particles},
@@ -516,9 +520,10 @@ std::string sample_report_summary(const PreparedSample& sample, const Scenario& 
       r.relax_converged ? "" : " (relaxation NOT converged)");
   for (std::size_t k = 0; k < m.zones.size(); ++k)
     text += fmt::format(
-        "  zone {}: {} particles of {:.2f} mm, solid fraction {:.4f}, coordination {:.2f}\n",
+        "  zone {}: {} particles of {:.2f} mm, solid fraction {:.4f}, coordination {:.2f}, {} "
+        "outside its band\n",
         settings.zones[k].name, m.zones[k].particles, 1e3 * m.zones[k].mean_diameter_m,
-        m.zones[k].solid_fraction, m.zones[k].coordination_number);
+        m.zones[k].solid_fraction, m.zones[k].coordination_number, m.zones[k].outside_band);
   text += fmt::format(
       "  wall time {:.1f} s on {} threads (fill {:.1f}, settle {:.1f}, compaction {:.1f}, relax "
       "{:.1f}, measures {:.1f}); {} steps of {:.3g} s\n",

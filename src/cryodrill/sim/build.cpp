@@ -6,6 +6,7 @@
 
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/particles/random_insertion.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
 
 namespace cryodrill {
 
@@ -105,6 +106,9 @@ void require_interactions(const Scenario& scenario, const MaterialTable& materia
 }
 
 Simulation build_simulation(const Scenario& scenario) {
+  // A scenario that starts from a prepared sample ([sample] from).
+  if (scenario.sample && !scenario.sample->from.empty())
+    return simulation_from_sample(scenario);
   MaterialTable materials = build_material_table(scenario);
   std::vector<Wall> walls = build_walls(scenario, materials);
   ParticleStore particles = build_particles(scenario, materials);
