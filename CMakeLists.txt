@@ -18,6 +18,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Warnings and the floating-point rules that keep results bit-for-bit
 # reproducible: no fused multiply-add contraction, no fast-math.
@@ -41,9 +45,11 @@ file(GLOB_RECURSE CRYODRILL_SOURCES CONFIGURE_DEPENDS src/cryodrill/*.cpp)
 add_library(cryodrill ${CRYODRILL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_scenario.cpp)
 target_include_directories(cryodrill PUBLIC src)
 target_link_libraries(cryodrill PUBLIC cryodrill_options OpenMP::OpenMP_CXX fmt::fmt
-                      PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+                      PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Eigen3::Eigen
+                              NLopt::nlopt PkgConfig::CAIRO)
 
-add_executable(cryodrill_cli app/main.cpp)
+file(GLOB CRYODRILL_CLI_SOURCES CONFIGURE_DEPENDS app/*.cpp)
+add_executable(cryodrill_cli ${CRYODRILL_CLI_SOURCES})
 set_target_properties(cryodrill_cli PROPERTIES OUTPUT_NAME cryodrill)
 target_link_libraries(cryodrill_cli PRIVATE cryodrill CLI11::CLI11)
 

@@ -7,6 +7,7 @@ packages=(
   g++ cmake ninja-build pkg-config
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
+  libeigen3-dev libnlopt-cxx-dev libcairo2-dev
 )
 
 missing=()

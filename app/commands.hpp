@@ -1,0 +1,28 @@
+// The verbs of the command-line interface. Each lives in its own file and
+// registers itself: it adds its subcommand to the app and gives it a callback
+// that does the work (CLI11 calls it after a successful parse). A callback
+// reports failure by throwing; main() prints the message and exits with 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "cryodrill/scenario/settings.hpp"
+
+namespace cryodrill::cli {
+
+// run, check (run_commands.cpp).
+void add_run_commands(CLI::App& app);
+// prepare (prepare_command.cpp).
+void add_prepare_command(CLI::App& app);
+
+// Shared by the verbs that read a scenario: the file (the built-in demo when
+// `path` is empty) with its --set overrides.
+Scenario load_scenario_or_demo(const std::string& path, const std::vector<std::string>& overrides);
+// Sets the OpenMP thread count: --threads when given (> 0), else the
+// scenario's [simulation] threads when > 0, else OpenMP's default.
+void set_threads(int cli_threads, const Scenario& scenario);
+
+}  // namespace cryodrill::cli
