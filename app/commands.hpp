@@ -17,6 +17,12 @@ namespace cryodrill::cli {
 void add_run_commands(CLI::App& app);
 // prepare (prepare_command.cpp).
 void add_prepare_command(CLI::App& app);
+// mesh (mesh_command.cpp).
+void add_mesh_command(CLI::App& app);
+// render (render_command.cpp).
+void add_render_command(CLI::App& app);
+// sublimation (sublimation_command.cpp).
+void add_sublimation_command(CLI::App& app);
 
 // Shared by the verbs that read a scenario: the file (the built-in demo when
 // `path` is empty) with its --set overrides.

@@ -1,5 +1,6 @@
 // cryodrill run, cryodrill check.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <iostream>
 #include <memory>
@@ -29,7 +30,8 @@ void run_command(const RunArguments& args) {
         "start a scenario from it with [sample] from = \"SAMPLE.ckpt\"",
         args.scenario, args.scenario));
   set_threads(args.threads, scenario);
-  const RunReport report = run_scenario(scenario, {args.output_dir, &std::cerr});
+  const RunReport report =
+      run_scenario(scenario, {args.output_dir, &std::cerr, isatty(STDERR_FILENO) == 1});
   std::cout << fmt::format(
       "done: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s); mean {:.2f} C, max "
       "{:.2f} C; output in {}\n",

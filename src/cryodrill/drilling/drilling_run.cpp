@@ -202,17 +202,21 @@ void DrillingRun::step_rod() {
     write_rows(false);
 }
 
-double DrillingRun::soil_surface_height() const {
-  const ParticleStore& p = simulation_.particles();
-  const double reach = simulation_.tool()->bounding_radius_m() + settings_.surface_margin_m;
-  double surface = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double dx = p.position[i].x - settings_.axis_x_m;
-    const double dy = p.position[i].y - settings_.axis_y_m;
-    if (dx * dx + dy * dy <= reach * reach)
-      surface = std::max(surface, p.position[i].z + p.radius[i]);
+double highest_particle_top(const ParticleStore& particles, double axis_x_m, double axis_y_m,
+                            double reach_m) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const double dx = particles.position[i].x - axis_x_m;
+    const double dy = particles.position[i].y - axis_y_m;
+    if (dx * dx + dy * dy <= reach_m * reach_m)
+      top = std::max(top, particles.position[i].z + particles.radius[i]);
   }
-  return surface;
+  return top;
+}
+
+double DrillingRun::soil_surface_height() const {
+  return highest_particle_top(simulation_.particles(), settings_.axis_x_m, settings_.axis_y_m,
+                              simulation_.tool()->bounding_radius_m() + settings_.surface_margin_m);
 }
 
 void DrillingRun::run_until(double t_s) {
@@ -227,6 +231,10 @@ bool DrillingRun::finished() const {
 void DrillingRun::run() {
   while (!finished())
     step();
+  write_final_rows();
+}
+
+void DrillingRun::write_final_rows() {
   if (rows_written_time_ < time())
     write_rows(true);
 }
@@ -254,9 +262,11 @@ void DrillingRun::write_rows(bool force) {
   if (series)
     next_output_s_ =
         (std::floor(now / settings_.output_interval_s) + 1.0) * settings_.output_interval_s;
-  if (elements)
-    next_elements_s_ =
-        (std::floor(now / settings_.element_interval_s) + 1.0) * settings_.element_interval_s;
+  if (elements) {
+    const double interval = settings_.element_interval_s;
+    next_elements_s_ = interval > 0.0 ? (std::floor(now / interval) + 1.0) * interval
+                                      : std::numeric_limits<double>::infinity();
+  }
   if (!drilling_csv_)
     return;
 

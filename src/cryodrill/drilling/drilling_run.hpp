@@ -64,6 +64,12 @@ struct DrillingState {
   double soil_surface_m = 0.0;  // world z; -infinity: no particle near the axis
 };
 
+// The highest particle top (z + r) of the particles whose centre lies within
+// `reach_m` of the vertical axis at (axis_x_m, axis_y_m); -infinity when none
+// does. The soil surface under the tool.
+double highest_particle_top(const ParticleStore& particles, double axis_x_m, double axis_y_m,
+                            double reach_m);
+
 class DrillingRun {
  public:
   // Validates the settings, builds the rod (its initial profile for the start
@@ -84,6 +90,11 @@ class DrillingRun {
   // Steps until run time >= t_s (the last step is not shortened).
   void run_until(double t_s);
   bool finished() const;
+  // True right after a heat update: rod and particles are at the same time.
+  bool at_heat_update() const { return steps_since_rod_ == 0; }
+  // At a heat update: writes its rows unless they are written already (the
+  // end of a run; run() does it itself).
+  void write_final_rows();
 
   // Run time, s: the simulation's time since the run's start.
   double time() const { return simulation_.time() - start_time_; }

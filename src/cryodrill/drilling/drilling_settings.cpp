@@ -59,8 +59,8 @@ void validate(const DrillingSettings& s) {
           "must be finite and >= 0");
   require(std::isfinite(s.output_interval_s) && s.output_interval_s > 0.0, "output_interval_s",
           "must be finite and > 0");
-  require(std::isfinite(s.element_interval_s) && s.element_interval_s > 0.0, "element_interval_s",
-          "must be finite and > 0");
+  require(std::isfinite(s.element_interval_s) && s.element_interval_s >= 0.0, "element_interval_s",
+          "must be finite and >= 0");
 }
 
 double final_tip_height(const DrillingSettings& settings) {

@@ -65,7 +65,8 @@ struct DrillingSettings {
 
   // Output: drilling.csv, tool_thermal.csv and energy.csv every
   // output_interval_s, tool_elements.csv every element_interval_s (both at
-  // the first heat update at or after each multiple, and at the start).
+  // the first heat update at or after each multiple, at the start and at the
+  // end; element_interval_s = 0: only at the start and the end).
   double output_interval_s = 0.1;
   double element_interval_s = 1.0;
 };

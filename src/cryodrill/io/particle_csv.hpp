@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/math/vec3.hpp"
 
 namespace cryodrill {
@@ -31,11 +32,6 @@ struct ParticleRow {
   std::string material;
   Vec3 velocity_m_s;
   Vec3 angular_velocity_rad_s;
-};
-
-class CsvError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 // Reads a particle CSV, rows in file order; errors (missing file, missing or

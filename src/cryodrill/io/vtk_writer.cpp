@@ -127,8 +127,53 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleStore&
   write_file_atomically(path, std::string_view(out.data(), out.size()));
 }
 
-void PvdSeries::add(double time_s, const std::string& file) {
-  entries_.emplace_back(time_s, file);
+void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Vec3>& points,
+                         const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                         const std::vector<VtuCellField>& cell_fields) {
+  const std::size_t cells = triangles.size();
+  for (const VtuCellField& field : cell_fields)
+    if (field.values.size() != cells)
+      throw std::invalid_argument("write_triangles_vtu: cell field " + field.name + " has " +
+                                  std::to_string(field.values.size()) + " values for " +
+                                  std::to_string(cells) + " triangles");
+  Buffer out;
+  fmt::format_to(std::back_inserter(out),
+                 "<?xml version=\"1.0\"?>\n"
+                 "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                 "  <UnstructuredGrid>\n"
+                 "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
+                 points.size(), cells);
+  fmt::format_to(std::back_inserter(out), "      <CellData{}>\n",
+                 cell_fields.empty()
+                     ? ""
+                     : fmt::format(" Scalars=\"{}\"", xml_attribute(cell_fields.front().name)));
+  for (const VtuCellField& field : cell_fields)
+    data_array(out, "Float64", xml_attribute(field.name), 1, cells, [&](std::size_t i, Buffer& b) {
+      fmt::format_to(std::back_inserter(b), "{}", field.values[i]);
+    });
+  fmt::format_to(std::back_inserter(out), "      </CellData>\n      <Points>\n");
+  data_array(out, "Float64", "Points", 3, points.size(),
+             [&](std::size_t i, Buffer& b) { append_vec3(b, points[i]); });
+  fmt::format_to(std::back_inserter(out), "      </Points>\n      <Cells>\n");
+  data_array(out, "Int64", "connectivity", 3, cells, [&](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{} {} {}", triangles[i][0], triangles[i][1],
+                   triangles[i][2]);
+  });
+  data_array(out, "Int64", "offsets", 1, cells, [](std::size_t i, Buffer& b) {
+    fmt::format_to(std::back_inserter(b), "{}", 3 * (i + 1));
+  });
+  // VTK_TRIANGLE = 5.
+  data_array(out, "UInt8", "types", 1, cells, [](std::size_t, Buffer& b) { b.push_back('5'); });
+  fmt::format_to(std::back_inserter(out),
+                 "      </Cells>\n"
+                 "    </Piece>\n"
+                 "  </UnstructuredGrid>\n"
+                 "</VTKFile>\n");
+  write_file_atomically(path, std::string_view(out.data(), out.size()));
+}
+
+void PvdSeries::add(double time_s, const std::string& file, int part) {
+  entries_.push_back({time_s, file, part});
 
   // Rewrite the whole collection, so the file on disk is always complete.
   Buffer out;
@@ -136,10 +181,10 @@ void PvdSeries::add(double time_s, const std::string& file) {
                  "<?xml version=\"1.0\"?>\n"
                  "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
                  "  <Collection>\n");
-  for (const auto& [time, name] : entries_) {
+  for (const Entry& entry : entries_) {
     fmt::format_to(std::back_inserter(out),
-                   "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
-                   xml_attribute(name));
+                   "    <DataSet timestep=\"{}\" group=\"\" part=\"{}\" file=\"{}\"/>\n",
+                   entry.time_s, entry.part, xml_attribute(entry.file));
   }
   fmt::format_to(std::back_inserter(out),
                  "  </Collection>\n"

@@ -2,10 +2,14 @@
 // per snapshot, and a .pvd collection that ties the snapshots into a time series.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "cryodrill/math/vec3.hpp"
 
 namespace cryodrill {
 
@@ -16,17 +20,35 @@ struct ParticleStore;
 // encoding keeps the file readable and the writer simple.
 void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles);
 
+// One value per cell of a surface (a temperature per triangle, say).
+struct VtuCellField {
+  std::string name;
+  std::vector<double> values;
+};
+
+// Writes a triangle surface (world coordinates, m) as VTK_TRIANGLE cells with
+// the given cell data (each field one value per triangle).
+void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Vec3>& points,
+                         const std::vector<std::array<std::uint32_t, 3>>& triangles,
+                         const std::vector<VtuCellField>& cell_fields);
+
 // A growing .pvd collection: add() appends an entry and rewrites the file, so
-// it is valid after every snapshot.
+// it is valid after every snapshot. Files of one time with different `part`
+// numbers (the particles, the tool) are shown together.
 class PvdSeries {
  public:
   explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
   // `file` is written relative to the .pvd's directory.
-  void add(double time_s, const std::string& file);
+  void add(double time_s, const std::string& file, int part = 0);
 
  private:
+  struct Entry {
+    double time_s;
+    std::string file;
+    int part;
+  };
   std::filesystem::path path_;
-  std::vector<std::pair<double, std::string>> entries_;
+  std::vector<Entry> entries_;
 };
 
 }  // namespace cryodrill

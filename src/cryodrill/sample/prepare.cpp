@@ -496,10 +496,9 @@ std::string sample_report_json(const PreparedSample& sample, const Scenario& sce
                      {"simulated_s", r.relax_s},
                      {"wall_time_s", r.relax_wall_s}};
   j["measure_wall_time_s"] = r.measure_wall_s;
-  const char* stage_names[] = {"kick_drift", "neighbors", "contacts", "kick", "heat"};
   json stages;
   for (std::size_t k = 0; k < r.stage_seconds.size(); ++k)
-    stages[stage_names[k]] = r.stage_seconds[k];
+    stages[stage_name(static_cast<Stage>(k))] = r.stage_seconds[k];
   j["stage_wall_time_s"] = stages;
   return j.dump(2) + "\n";
 }

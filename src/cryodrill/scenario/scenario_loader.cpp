@@ -30,6 +30,9 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "cryodrill/io/numeric_csv.hpp"
+#include "cryodrill/mesh/stl.hpp"
+
 namespace cryodrill {
 namespace {
 
@@ -124,27 +127,43 @@ std::string quote(std::string_view text) {
   return quoted + "\"";
 }
 
-// The degrees C that load back as exactly `kelvin`: the shortest decimal that
-// does, else a double within a few ulps of kelvin - 273.15 that does, else
-// kelvin - 273.15 itself.
-double kelvin_to_celsius(double kelvin) {
-  const double nearest = kelvin - kCelsiusToKelvin;
+// The value to write in the file so that the loader's conversion `load` gives
+// back exactly `stored`, starting from `nearest` (the inverse conversion): the
+// shortest decimal that does, else a double within a few ulps of `nearest`
+// that does, else `nearest` itself.
+template <class Load>
+double file_value(double stored, double nearest, Load load) {
   for (int digits = 1; digits <= 17; ++digits) {
     const double candidate = parse_double(fmt::format("{:.{}g}", nearest, digits));
-    if (candidate + kCelsiusToKelvin == kelvin)
+    if (load(candidate) == stored)
       return candidate;
   }
   double up = nearest;
   double down = nearest;
   for (int step = 0; step < 8; ++step) {
     up = std::nextafter(up, kInfinity);
-    if (up + kCelsiusToKelvin == kelvin)
+    if (load(up) == stored)
       return up;
     down = std::nextafter(down, -kInfinity);
-    if (down + kCelsiusToKelvin == kelvin)
+    if (load(down) == stored)
       return down;
   }
   return nearest;
+}
+
+double celsius_to_kelvin(double celsius) {
+  return celsius + kCelsiusToKelvin;
+}
+double kelvin_to_celsius(double kelvin) {
+  return file_value(kelvin, kelvin - kCelsiusToKelvin, celsius_to_kelvin);
+}
+
+// The drilling keys in the paper's units.
+double mm_min_to_m_s(double mm_min) {
+  return mm_min * 1e-3 / 60.0;
+}
+double mm_to_m(double mm) {
+  return mm * 1e-3;
 }
 
 // Where the nodes of the document come from: a line of the scenario file, or an
@@ -1021,6 +1040,230 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
   return sample;
 }
 
+// A rod temperature: a constant (`constant_key`, degrees C) or a profile
+// (`profile_key` = [[height_m, temperature_c], ...]), returned in K.
+TemperatureProfile read_rod_temperature(const TableReader& reader, std::string_view constant_key,
+                                        std::string_view profile_key, double default_c) {
+  TemperatureProfile profile;
+  if (const toml::node* rows = reader.find(profile_key)) {
+    if (reader.find(constant_key) != nullptr)
+      fail(reader.origins().where(*rows), reader.key_path(profile_key),
+           fmt::format("give {} or {}, not both", constant_key, profile_key));
+    for (const auto& [height, temperature_k] :
+         read_temperature_profile(reader.origins(), *rows, reader.key_path(profile_key)))
+      profile.points.push_back({height, temperature_k});
+  } else {
+    profile.points.push_back(
+        {0.0, celsius_to_kelvin(reader.number(constant_key, default_c, kAboveAbsoluteZero))});
+  }
+  return profile;
+}
+
+// [tool.rod]: the drill string's 1-D heat model.
+ToolRodSettings read_rod(const Origins& origins, const toml::table& table) {
+  const TableReader reader(
+      origins, table, "tool.rod",
+      {"element_count", "element_length_m", "outer_diameter_m", "wall_thickness_m",
+       "conductivity_w_mk", "heat_capacity_j_kgk", "density_kg_m3", "environment",
+       "convection_w_m2k", "emissivity", "ambient_temperature_c", "ambient_profile",
+       "initial_temperature_c", "initial_profile"});
+  ToolRodSettings rod;
+  rod.element_count =
+      static_cast<int>(reader.integer("element_count", rod.element_count, 1, 1000000));
+  rod.element_length_m = reader.number("element_length_m", rod.element_length_m, kPositive);
+  rod.outer_diameter_m = reader.number("outer_diameter_m", rod.outer_diameter_m, kPositive);
+  rod.wall_thickness_m = reader.number("wall_thickness_m", rod.wall_thickness_m,
+                                       {0.0, false, 0.5 * rod.outer_diameter_m, true});
+  rod.conductivity_w_mk = reader.number("conductivity_w_mk", rod.conductivity_w_mk, kPositive);
+  rod.heat_capacity_j_kgk =
+      reader.number("heat_capacity_j_kgk", rod.heat_capacity_j_kgk, kPositive);
+  rod.density_kg_m3 = reader.number("density_kg_m3", rod.density_kg_m3, kPositive);
+  if (reader.find("environment") != nullptr)
+    rod.environment =
+        reader.required_choice("environment", {"convection", "radiation"}) == "radiation"
+            ? RodEnvironment::kRadiation
+            : RodEnvironment::kConvection;
+  rod.convection_w_m2k = reader.number("convection_w_m2k", rod.convection_w_m2k, kNonNegative);
+  rod.emissivity = reader.number("emissivity", rod.emissivity, {0.0, true, 1.0, true});
+  rod.ambient_temperature =
+      read_rod_temperature(reader, "ambient_temperature_c", "ambient_profile", 20.0);
+  rod.initial_temperature =
+      read_rod_temperature(reader, "initial_temperature_c", "initial_profile", 20.0);
+  return rod;
+}
+
+// [tool.auger]: the built-in mesh; cross checks (pipe inside the envelope,
+// pitch above the flight thickness, teeth that fit) by validate(AugerSettings).
+AugerSettings read_auger(const Origins& origins, const toml::table& table) {
+  const TableReader reader(
+      origins, table, "tool.auger",
+      {"envelope_diameter_m", "pipe_outer_diameter_m", "pipe_inner_diameter_m", "flight_starts",
+       "flight_pitch_m", "flight_thickness_m", "flight_length_m", "sampling_length_m",
+       "meshed_length_m", "bit_length_m", "tooth_count", "tooth_height_m", "tooth_width_m",
+       "tooth_inner_radius_m", "segments_per_turn"});
+  AugerSettings a;
+  const auto length = [&](std::string_view key, double& field) {
+    field = reader.number(key, field, kPositive);
+  };
+  length("envelope_diameter_m", a.envelope_diameter_m);
+  length("pipe_outer_diameter_m", a.pipe_outer_diameter_m);
+  length("pipe_inner_diameter_m", a.pipe_inner_diameter_m);
+  a.flight_starts = static_cast<int>(reader.integer("flight_starts", a.flight_starts, 1, 64));
+  length("flight_pitch_m", a.flight_pitch_m);
+  length("flight_thickness_m", a.flight_thickness_m);
+  length("flight_length_m", a.flight_length_m);
+  length("sampling_length_m", a.sampling_length_m);
+  length("meshed_length_m", a.meshed_length_m);
+  length("bit_length_m", a.bit_length_m);
+  a.tooth_count = static_cast<int>(reader.integer("tooth_count", a.tooth_count, 0, 64));
+  length("tooth_height_m", a.tooth_height_m);
+  length("tooth_width_m", a.tooth_width_m);
+  length("tooth_inner_radius_m", a.tooth_inner_radius_m);
+  a.segments_per_turn =
+      static_cast<int>(reader.integer("segments_per_turn", a.segments_per_turn, 8, 4096));
+  try {
+    validate(a);
+  } catch (const MeshError& error) {
+    std::string_view what = error.what();  // "auger: flight_pitch_m (...) must ..."
+    if (what.starts_with("auger: "))
+      what.remove_prefix(7);
+    fail(reader.where(), "tool.auger", std::string(what));
+  }
+  return a;
+}
+
+// [drilling] into tool.drive (SI), with the prescribed torque history read
+// from its CSV file.
+void read_drilling(const Origins& origins, const toml::table& table,
+                   const std::filesystem::path& base_dir, ToolSettings& tool) {
+  const TableReader reader(
+      origins, table, "drilling",
+      {"rotation_rpm", "clockwise_seen_from_above", "feed_mm_min", "start_tip_height_m",
+       "start_clearance_m", "depth_mm", "final_tip_height_m", "keep_going_s", "axis_m", "torque_nm",
+       "torque_csv", "surface_margin_m", "stop_at_s"});
+  DrillingSettings& d = tool.drive;
+  d.rotation_rpm = reader.number("rotation_rpm", d.rotation_rpm, kNonNegative);
+  d.clockwise_seen_from_above =
+      reader.boolean("clockwise_seen_from_above", d.clockwise_seen_from_above);
+  d.feed_m_s = mm_min_to_m_s(reader.number("feed_mm_min", 50.0, kPositive));
+  if (reader.find("start_tip_height_m") != nullptr) {
+    tool.start_tip_height_given = true;
+    d.start_tip_height_m = reader.number("start_tip_height_m", 0.0, kAnyNumber);
+  }
+  tool.start_clearance_m = reader.number("start_clearance_m", tool.start_clearance_m, kNonNegative);
+  if (const toml::node* final_tip = reader.find("final_tip_height_m")) {
+    if (reader.find("depth_mm") != nullptr)
+      fail(origins.where(*final_tip), "drilling.final_tip_height_m",
+           "give depth_mm or final_tip_height_m, not both");
+    d.final_tip_height_m = reader.number("final_tip_height_m", 0.0, kAnyNumber);
+    if (tool.start_tip_height_given && *d.final_tip_height_m > d.start_tip_height_m)
+      fail(origins.where(*final_tip), "drilling.final_tip_height_m",
+           fmt::format("must not be above start_tip_height_m ({})", d.start_tip_height_m));
+  } else {
+    d.final_depth_m = mm_to_m(reader.number("depth_mm", 100.0, kNonNegative));
+  }
+  d.keep_going_s = reader.number("keep_going_s", d.keep_going_s, kNonNegative);
+  const std::array<double, 2> axis = reader.vec2("axis_m", {d.axis_x_m, d.axis_y_m});
+  d.axis_x_m = axis[0];
+  d.axis_y_m = axis[1];
+  d.surface_margin_m = reader.number("surface_margin_m", d.surface_margin_m, kNonNegative);
+  tool.stop_at_s = reader.number("stop_at_s", tool.stop_at_s, kNonNegative);
+
+  // The torque of the heat source: the DEM's, a constant or a history.
+  const toml::node* constant = reader.find("torque_nm");
+  const toml::node* csv = reader.find("torque_csv");
+  if (constant != nullptr && csv != nullptr)
+    fail(origins.where(*csv), "drilling.torque_csv", "give torque_nm or torque_csv, not both");
+  if (constant != nullptr) {
+    d.torque_source = TorqueSource::kConstant;
+    d.prescribed_torque_nm = reader.number("torque_nm", 0.0, kAnyNumber);
+  } else if (csv != nullptr) {
+    d.torque_source = TorqueSource::kTimeSeries;
+    tool.torque_csv =
+        (base_dir / to_string(origins, *csv, "drilling.torque_csv")).lexically_normal();
+    try {
+      const NumericCsv series = read_numeric_csv(tool.torque_csv);
+      const std::vector<double> times = series.values("time_s");
+      const std::vector<double> torques = series.values("torque_nm");
+      if (times.empty())
+        throw CsvError(
+            fmt::format("{}: no rows (expected time_s,torque_nm)", tool.torque_csv.string()));
+      for (std::size_t r = 0; r < times.size(); ++r) {
+        if (r > 0 && !(times[r] > times[r - 1]))
+          throw CsvError(fmt::format("{}:{}: time_s must increase strictly",
+                                     tool.torque_csv.string(), series.lines[r]));
+        d.torque_series.push_back({times[r], torques[r]});
+      }
+    } catch (const CsvError& error) {
+      fail(origins.where(*csv), "drilling.torque_csv", error.what());
+    }
+  }
+}
+
+// [tool] and [drilling], which come together.
+ToolSettings read_tool(const Origins& origins, const toml::table& table,
+                       const toml::table* drilling, const std::filesystem::path& base_dir,
+                       const std::vector<MaterialSettings>& materials,
+                       const OutputSettings& output) {
+  static const toml::table kEmptyTable;
+  const TableReader reader(
+      origins, table, "tool",
+      {"material", "stl", "stl_scale_m", "auger", "rod", "measurement_elements"});
+  if (drilling == nullptr)
+    fail(reader.where(), "drilling", "a [tool] needs a [drilling] table (how it is driven)");
+  ToolSettings tool;
+  tool.material = read_material_reference(reader, "material", materials);
+  if (const toml::node* stl = reader.find("stl")) {
+    if (reader.find("auger") != nullptr)
+      fail(origins.where(*stl), "tool.stl", "give stl or [tool.auger], not both");
+    tool.stl = (base_dir / to_string(origins, *stl, "tool.stl")).lexically_normal();
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(tool.stl, error))
+      fail(origins.where(*stl), "tool.stl", fmt::format("file not found: {}", tool.stl.string()));
+  }
+  tool.stl_scale_m = reader.number("stl_scale_m", tool.stl_scale_m, kPositive);
+  const toml::table* auger = reader.subtable("auger");
+  tool.auger = read_auger(origins, auger ? *auger : kEmptyTable);
+  const toml::table* rod = reader.subtable("rod");
+  tool.drive.rod = read_rod(origins, rod ? *rod : kEmptyTable);
+
+  // Measurement points: 1-based element numbers, as the paper and the CSV
+  // columns (tmp_e2_c) count them; stored 0-based.
+  tool.drive.measurement_elements.clear();
+  if (const toml::node* node = reader.find("measurement_elements")) {
+    const toml::array* elements = node->as_array();
+    if (elements == nullptr || elements->empty())
+      fail(origins.where(*node), "tool.measurement_elements",
+           "expected a non-empty array of element numbers (1 = the bit)");
+    for (std::size_t i = 0; i < elements->size(); ++i) {
+      const std::int64_t element =
+          to_integer(origins, (*elements)[i], fmt::format("tool.measurement_elements[{}]", i), 1,
+                     tool.drive.rod.element_count);
+      tool.drive.measurement_elements.push_back(static_cast<std::size_t>(element - 1));
+    }
+  } else {
+    for (const std::size_t e : kPaperMeasurementElements)
+      if (e < static_cast<std::size_t>(tool.drive.rod.element_count))
+        tool.drive.measurement_elements.push_back(e);
+  }
+
+  read_drilling(origins, *drilling, base_dir, tool);
+  tool.drive.output_interval_s = output.timeseries_every_s;
+  tool.drive.element_interval_s = output.snapshot_every_s;
+
+  // The remaining cross checks; before the run is built, an omitted start
+  // height stands in as one above the final height.
+  DrillingSettings check = tool.drive;
+  if (!tool.start_tip_height_given)
+    check.start_tip_height_m = check.final_tip_height_m.value_or(0.0) + 1.0;
+  try {
+    validate(check);
+  } catch (const std::exception& error) {
+    fail(origins.where(*drilling), "drilling", error.what());
+  }
+  return tool;
+}
+
 // Every pair of materials that can touch needs an [[interaction]]: particle
 // materials with each other and with every wall material. Particle materials
 // are generate.material, or for a CSV source every declared material that no
@@ -1108,10 +1351,10 @@ void check_sample_pairs(const Scenario& scenario, const std::vector<Place>& zone
 Scenario read_scenario(const Origins& origins, const toml::table& root,
                        const std::filesystem::path& base_dir) {
   static const toml::table kEmptyTable;
-  const TableReader reader(
-      origins, root, "",
-      {"simulation", "output", "material", "interaction", "wall", "particles", "sample"},
-      "at the top level");
+  const TableReader reader(origins, root, "",
+                           {"simulation", "output", "material", "interaction", "wall", "particles",
+                            "sample", "tool", "drilling"},
+                           "at the top level");
   Scenario scenario;
 
   // [simulation] and [output]: every key optional.
@@ -1162,6 +1405,18 @@ Scenario read_scenario(const Origins& origins, const toml::table& root,
     const std::string path = fmt::format("wall[{}]", i);
     scenario.walls.push_back(read_wall(origins, *walls[i], path, scenario.materials));
     wall_places.push_back({origins.where(*walls[i]->get("material")), path + ".material"});
+  }
+
+  // [tool] and [drilling]: a drilling run, which lasts as long as the drilling.
+  if (const toml::table* tool = reader.subtable("tool")) {
+    scenario.tool = read_tool(origins, *tool, reader.subtable("drilling"), base_dir,
+                              scenario.materials, scenario.output);
+    if (const toml::node* duration = simulation ? simulation->get("duration_s") : nullptr)
+      fail(origins.where(*duration), "simulation.duration_s",
+           "a drilling run lasts until the drilling ends (the feed, then drilling.keep_going_s); "
+           "stop it earlier with drilling.stop_at_s");
+  } else if (const toml::table* drilling = reader.subtable("drilling")) {
+    fail(origins.where(*drilling), "tool", "[drilling] needs a [tool] table (the drill)");
   }
 
   // The particles: [particles] or [sample], exactly one.
@@ -1347,6 +1602,99 @@ std::string format_vec2(double x, double y) {
   return fmt::format("[{}, {}]", format_number(x), format_number(y));
 }
 
+std::string format_profile(const TemperatureProfile& profile) {
+  std::string rows;
+  for (const TemperatureProfile::Point& point : profile.points) {
+    if (!rows.empty())
+      rows += ", ";
+    rows += format_vec2(point.height_m, kelvin_to_celsius(point.temperature_k));
+  }
+  return "[" + rows + "]";
+}
+
+// [tool], [tool.auger], [tool.rod] and [drilling] with every key, in the
+// file's units.
+std::string resolved_tool_toml(const ToolSettings& tool) {
+  std::string out;
+  const auto line = [&](std::string_view key, const std::string& value) {
+    out += fmt::format("{} = {}\n", key, value);
+  };
+  const DrillingSettings& d = tool.drive;
+  out += "\n[tool]\n";
+  line("material", quote(tool.material));
+  if (!tool.stl.empty())
+    line("stl", quote(tool.stl.string()));
+  line("stl_scale_m", format_number(tool.stl_scale_m));
+  std::string elements;
+  for (const std::size_t e : d.measurement_elements)
+    elements += fmt::format("{}{}", elements.empty() ? "" : ", ", e + 1);
+  line("measurement_elements", "[" + elements + "]");
+
+  if (tool.stl.empty()) {
+    const AugerSettings& a = tool.auger;
+    out += "\n[tool.auger]\n";
+    line("envelope_diameter_m", format_number(a.envelope_diameter_m));
+    line("pipe_outer_diameter_m", format_number(a.pipe_outer_diameter_m));
+    line("pipe_inner_diameter_m", format_number(a.pipe_inner_diameter_m));
+    line("flight_starts", fmt::format("{}", a.flight_starts));
+    line("flight_pitch_m", format_number(a.flight_pitch_m));
+    line("flight_thickness_m", format_number(a.flight_thickness_m));
+    line("flight_length_m", format_number(a.flight_length_m));
+    line("sampling_length_m", format_number(a.sampling_length_m));
+    line("meshed_length_m", format_number(a.meshed_length_m));
+    line("bit_length_m", format_number(a.bit_length_m));
+    line("tooth_count", fmt::format("{}", a.tooth_count));
+    line("tooth_height_m", format_number(a.tooth_height_m));
+    line("tooth_width_m", format_number(a.tooth_width_m));
+    line("tooth_inner_radius_m", format_number(a.tooth_inner_radius_m));
+    line("segments_per_turn", fmt::format("{}", a.segments_per_turn));
+  }
+
+  const ToolRodSettings& rod = d.rod;
+  out += "\n[tool.rod]\n";
+  line("element_count", fmt::format("{}", rod.element_count));
+  line("element_length_m", format_number(rod.element_length_m));
+  line("outer_diameter_m", format_number(rod.outer_diameter_m));
+  line("wall_thickness_m", format_number(rod.wall_thickness_m));
+  line("conductivity_w_mk", format_number(rod.conductivity_w_mk));
+  line("heat_capacity_j_kgk", format_number(rod.heat_capacity_j_kgk));
+  line("density_kg_m3", format_number(rod.density_kg_m3));
+  line("environment",
+       quote(rod.environment == RodEnvironment::kRadiation ? "radiation" : "convection"));
+  line("convection_w_m2k", format_number(rod.convection_w_m2k));
+  line("emissivity", format_number(rod.emissivity));
+  const auto temperature = [&](std::string_view constant_key, std::string_view profile_key,
+                               const TemperatureProfile& profile) {
+    if (profile.points.size() == 1)
+      line(constant_key, format_number(kelvin_to_celsius(profile.points[0].temperature_k)));
+    else
+      line(profile_key, format_profile(profile));
+  };
+  temperature("ambient_temperature_c", "ambient_profile", rod.ambient_temperature);
+  temperature("initial_temperature_c", "initial_profile", rod.initial_temperature);
+
+  out += "\n[drilling]\n";
+  line("rotation_rpm", format_number(d.rotation_rpm));
+  line("clockwise_seen_from_above", d.clockwise_seen_from_above ? "true" : "false");
+  line("feed_mm_min", format_number(file_value(d.feed_m_s, d.feed_m_s * 6e4, mm_min_to_m_s)));
+  if (tool.start_tip_height_given)
+    line("start_tip_height_m", format_number(d.start_tip_height_m));
+  line("start_clearance_m", format_number(tool.start_clearance_m));
+  if (d.final_tip_height_m)
+    line("final_tip_height_m", format_number(*d.final_tip_height_m));
+  else
+    line("depth_mm", format_number(file_value(d.final_depth_m, d.final_depth_m * 1e3, mm_to_m)));
+  line("keep_going_s", format_number(d.keep_going_s));
+  line("axis_m", format_vec2(d.axis_x_m, d.axis_y_m));
+  if (d.torque_source == TorqueSource::kConstant)
+    line("torque_nm", format_number(d.prescribed_torque_nm));
+  if (d.torque_source == TorqueSource::kTimeSeries)
+    line("torque_csv", quote(tool.torque_csv.string()));
+  line("surface_margin_m", format_number(d.surface_margin_m));
+  line("stop_at_s", format_number(tool.stop_at_s));
+  return out;
+}
+
 // [sample] with every key, in the file's units.
 std::string resolved_sample_toml(const SampleSettings& sample) {
   std::string out;
@@ -1485,7 +1833,8 @@ std::string resolved_toml(const Scenario& scenario) {
 
   const SimulationSettings& simulation = scenario.simulation;
   out += "\n[simulation]\n";
-  line("duration_s", format_number(simulation.duration_s));
+  if (!scenario.tool)  // a drilling run lasts as long as the drilling
+    line("duration_s", format_number(simulation.duration_s));
   line("time_step_s", format_number(simulation.time_step_s));
   line("rayleigh_fraction", format_number(simulation.rayleigh_fraction));
   line("gravity_m_s2", format_vec3(simulation.gravity_m_s2));
@@ -1541,6 +1890,9 @@ std::string resolved_toml(const Scenario& scenario) {
     if (wall.temperature_k)
       line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
   }
+
+  if (scenario.tool)
+    out += resolved_tool_toml(*scenario.tool);
 
   if (scenario.sample) {
     out += resolved_sample_toml(*scenario.sample);

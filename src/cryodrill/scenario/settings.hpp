@@ -13,7 +13,9 @@
 #include <utility>
 #include <vector>
 
+#include "cryodrill/drilling/drilling_settings.hpp"
 #include "cryodrill/math/vec3.hpp"
+#include "cryodrill/mesh/auger.hpp"
 
 namespace cryodrill {
 
@@ -157,6 +159,24 @@ struct SampleSettings {
   CompactionSettings compaction;
 };
 
+// [tool] and [drilling]: the drill, its heat model and how it is driven
+// (docs/scenario.md; the physics in docs/tool.md).
+struct ToolSettings {
+  std::string material;       // required: the mesh's contact material
+  std::filesystem::path stl;  // absolute after loading; empty: the built-in auger
+  double stl_scale_m = 1.0;   // m per STL unit (1e-3 for a file in mm)
+  AugerSettings auger;        // [tool.auger]: the built-in mesh
+  // [tool.rod], [drilling] and the measurement points, in SI. The output
+  // intervals come from [output].
+  DrillingSettings drive;
+  // drilling.start_tip_height_m omitted: the tip starts start_clearance_m above
+  // the highest particle within reach of the tool (resolved when the run is built).
+  bool start_tip_height_given = false;
+  double start_clearance_m = 0.002;
+  std::filesystem::path torque_csv;  // absolute; where drive.torque_series came from
+  double stop_at_s = 0.0;            // run time to stop at; 0: the end of the drilling
+};
+
 struct Scenario {
   SimulationSettings simulation;
   OutputSettings output;
@@ -165,7 +185,8 @@ struct Scenario {
   std::vector<WallSettings> walls;
   ParticleSourceSettings particles;  // empty when `sample` is given
   std::optional<SampleSettings> sample;
-  std::filesystem::path source;  // the scenario file ("<built-in>" for strings)
+  std::optional<ToolSettings> tool;  // a drilling run; none: the bed alone for duration_s
+  std::filesystem::path source;      // the scenario file ("<built-in>" for strings)
 };
 
 }  // namespace cryodrill

@@ -1,9 +1,14 @@
-// The run driver: steps a Simulation to the scenario's duration and writes the
-// run directory (DESIGN.md section 3):
+// The run driver: steps a scenario to its end and writes the run directory
+// (DESIGN.md section 3; docs/scenario.md, "The run directory"):
 //   scenario.resolved.toml  every key, defaults included
 //   timeseries.csv          one row per output.timeseries_every_s
 //   particles_final.csv     the final state, input columns plus id
-//   particles.pvd + snapshots/particles_NNNNN.vtu
+//   particles.pvd + snapshots/particles_NNNNN.vtu (and tool_NNNNN.vtu)
+//   summary.json            final and peak figures, energy balance, wall time
+// A scenario with [tool] is a drilling run (drilling/drilling_run.hpp): it
+// lasts until the drilling ends and adds drilling.csv, tool_thermal.csv,
+// tool_elements.csv, energy.csv and soil.csv. Without one, the bed runs for
+// simulation.duration_s.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +23,9 @@ namespace cryodrill {
 struct RunOptions {
   std::filesystem::path output_dir = "run";
   std::ostream* progress = nullptr;  // progress lines (none if null)
+  // Progress on a terminal: one line rewritten in place about twice a
+  // second; otherwise a plain line per 5 % of the run.
+  bool progress_is_terminal = false;
 };
 
 struct RunReport {
@@ -32,5 +40,7 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
 
 // The header of timeseries.csv (units in every name).
 const std::vector<std::string>& timeseries_columns();
+// The header of soil.csv.
+const std::vector<std::string>& soil_columns();
 
 }  // namespace cryodrill

@@ -54,6 +54,12 @@ struct Diagnostics {
 
 enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kCount };
 
+// "kick_drift", "neighbors", "contacts", "kick", "heat": for reports.
+inline const char* stage_name(Stage stage) {
+  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts", "kick", "heat"};
+  return kNames[static_cast<int>(stage)];
+}
+
 // The evolving state of the tool: its pose, the contact slots and the heat
 // and reaction of the last stages (the mesh and material are settings).
 struct ToolSnapshot {

@@ -1,0 +1,124 @@
+#include "cryodrill/drilling/drilling_scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/mesh/auger.hpp"
+#include "cryodrill/mesh/stl.hpp"
+#include "cryodrill/sim/build.hpp"
+
+namespace cryodrill {
+
+TriangleMesh tool_mesh(const ToolSettings& tool) {
+  if (tool.stl.empty())
+    return build_auger(tool.auger);
+  StlReadOptions options;
+  options.scale = tool.stl_scale_m;
+  return read_stl(tool.stl, options);
+}
+
+SampleRegion sample_region(const ToolSettings& tool, const ToolBody& body) {
+  const AugerSettings& auger = tool.auger;
+  if (tool.stl.empty()) {
+    const double bit_top =
+        auger.tooth_height_m * (auger.tooth_count > 0 ? 1.0 : 0.0) + auger.bit_length_m;
+    return {bit_top, bit_top + auger.sampling_length_m, 0.5 * auger.envelope_diameter_m};
+  }
+  return {body.min_z_m(), body.min_z_m() + auger.sampling_length_m, body.bounding_radius_m()};
+}
+
+std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBody& tool,
+                                   const SampleRegion& region) {
+  const ToolFrame frame(tool.pose);
+  std::vector<bool> inside(particles.size());
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    inside[i] = region.contains(frame.to_tool(particles.position[i]));
+  return inside;
+}
+
+SoilState soil_state(const ParticleStore& particles, const ToolBody& tool,
+                     const SampleRegion& region) {
+  const std::vector<bool> inside = in_sample_region(particles, tool, region);
+  SoilState state;
+  double mass = 0.0;
+  double mass_temperature = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const double t = particles.temperature[i];
+    state.soil_max_k = std::max(state.soil_max_k, t);
+    if (!inside[i])
+      continue;
+    ++state.sample_particles;
+    state.sample_max_k = std::max(state.sample_max_k, t);
+    mass += particles.mass[i];
+    mass_temperature += particles.mass[i] * t;
+  }
+  state.sample_mean_k = mass > 0.0 ? mass_temperature / mass : 0.0;
+  return state;
+}
+
+void write_tool_vtu(const std::filesystem::path& path, const ToolBody& tool) {
+  const TriangleMesh& mesh = tool.mesh();
+  const ToolFrame frame(tool.pose);
+  std::vector<Vec3> points;
+  points.reserve(mesh.vertices.size());
+  for (const Vec3& v : mesh.vertices)
+    points.push_back(frame.origin + frame.direction_to_world(v));
+  VtuCellField temperature{"temperature_c", {}};
+  VtuCellField element{"element", {}};
+  temperature.values.reserve(mesh.triangles.size());
+  element.values.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    const double z = (mesh.vertices[t[0]].z + mesh.vertices[t[1]].z + mesh.vertices[t[2]].z) / 3.0;
+    const std::size_t e = tool.element_at(z);
+    element.values.push_back(static_cast<double>(e + 1));
+    temperature.values.push_back(tool.element_temperature_k.empty()
+                                     ? std::numeric_limits<double>::quiet_NaN()
+                                     : tool.element_temperature_k[e] - kCelsiusToKelvin);
+  }
+  write_triangles_vtu(path, points, mesh.triangles, {temperature, element});
+}
+
+DrillingRun build_drilling_run(const Scenario& scenario, const std::filesystem::path& output_dir) {
+  if (!scenario.tool)
+    throw std::invalid_argument(
+        fmt::format("{}: no [tool]: not a drilling scenario", scenario.source.string()));
+  const ToolSettings& settings = *scenario.tool;
+  Simulation simulation = build_simulation(scenario);
+
+  // The tool's material must meet every particle material.
+  const MaterialTable& materials = simulation.materials();
+  const int material = materials.find(settings.material);
+  std::vector<bool> used(materials.size(), false);
+  for (const int m : simulation.particles().material)
+    used[m] = true;
+  for (int m = 0; m < materials.size(); ++m)
+    if (used[m] && !materials.pair(m, material).declared)
+      throw std::runtime_error(fmt::format(
+          "{}: no [[interaction]] for materials \"{}\" and \"{}\" (particles touch the tool)",
+          scenario.source.string(), materials[m].name, settings.material));
+
+  const ToolRodSettings& rod = settings.drive.rod;
+  ToolBody tool(tool_mesh(settings), material, rod.element_length_m,
+                static_cast<std::size_t>(rod.element_count));
+
+  DrillingSettings drive = settings.drive;
+  if (!settings.start_tip_height_given) {
+    const double top = highest_particle_top(simulation.particles(), drive.axis_x_m, drive.axis_y_m,
+                                            tool.bounding_radius_m() + drive.surface_margin_m);
+    drive.start_tip_height_m = (std::isfinite(top) ? top : 0.0) + settings.start_clearance_m;
+    if (drive.final_tip_height_m && *drive.final_tip_height_m > drive.start_tip_height_m)
+      throw std::runtime_error(fmt::format(
+          "{}: drilling.final_tip_height_m ({} m) is above the start of the tip ({} m, "
+          "start_clearance_m above the soil); give start_tip_height_m or a lower final height",
+          scenario.source.string(), *drive.final_tip_height_m, drive.start_tip_height_m));
+  }
+  return DrillingRun(std::move(simulation), std::move(tool), drive, output_dir);
+}
+
+}  // namespace cryodrill

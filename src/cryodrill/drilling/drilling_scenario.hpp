@@ -1,0 +1,67 @@
+// From a scenario with [tool] and [drilling] to a ready DrillingRun, and the
+// pieces of it the run directory needs (docs/scenario.md, docs/tool.md).
+#pragma once
+
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "cryodrill/drilling/drilling_run.hpp"
+#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/mesh/triangle_mesh.hpp"
+#include "cryodrill/scenario/settings.hpp"
+
+namespace cryodrill {
+
+// The tool's mesh in its own frame (axis +z, tip at z = 0), m: the built-in
+// auger, or the STL file scaled by stl_scale_m. Throws MeshError.
+TriangleMesh tool_mesh(const ToolSettings& tool);
+
+// The sampled region (DESIGN.md 1.7): in the tool's frame, the soil within
+// `radius_m` of the axis between heights `z_min_m` and `z_max_m` above the tip.
+// For the built-in auger, the sampling helix: the first sampling_length_m of
+// flights above the bit, inside the envelope. For an STL tool, the lowest
+// sampling_length_m of the tool inside its bounding radius.
+struct SampleRegion {
+  double z_min_m = 0.0;
+  double z_max_m = 0.0;
+  double radius_m = 0.0;
+
+  bool contains(const Vec3& tool_frame_point) const {
+    const Vec3& p = tool_frame_point;
+    return p.z >= z_min_m && p.z <= z_max_m && p.x * p.x + p.y * p.y <= radius_m * radius_m;
+  }
+};
+SampleRegion sample_region(const ToolSettings& tool, const ToolBody& body);
+
+// The soil and the sample at one time: temperatures in K. The sample mean is
+// weighted by mass (the heat-content mean); -infinity / 0 when it is empty.
+struct SoilState {
+  std::size_t sample_particles = 0;
+  double sample_mean_k = 0.0;
+  double sample_max_k = -std::numeric_limits<double>::infinity();
+  double soil_max_k = -std::numeric_limits<double>::infinity();
+};
+SoilState soil_state(const ParticleStore& particles, const ToolBody& tool,
+                     const SampleRegion& region);
+
+// Per particle: whether it lies in the sampled region now (tool frame).
+std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBody& tool,
+                                   const SampleRegion& region);
+
+// The tool's surface at its current pose (world frame) as a .vtu, each
+// triangle carrying the temperature of its rod element (the element at its
+// centroid's height above the tip; °C) and the 1-based element number.
+void write_tool_vtu(const std::filesystem::path& path, const ToolBody& tool);
+
+// The simulation of the scenario (build_simulation), the tool at its start
+// pose and the drive, writing its CSV files into `output_dir` (nothing when
+// empty). An omitted start height puts the tip start_clearance_m above the
+// highest particle within the tool's bounding radius plus surface_margin_m of
+// the axis (at 0 + clearance when there is none). Throws std::runtime_error
+// naming the scenario when a particle material has no [[interaction]] with the
+// tool's, and whatever building the simulation and the run throw.
+DrillingRun build_drilling_run(const Scenario& scenario,
+                               const std::filesystem::path& output_dir = {});
+
+}  // namespace cryodrill

@@ -1,0 +1,50 @@
+// Line charts: named series of (x, y) points against shared axes, with a
+// legend, written as PNG. Used for the time series of a run directory (TMP
+// temperatures, torque and power, sample temperatures).
+//
+// Non-finite points are gaps: a series is drawn as runs of finite points, a
+// run of one point as a dot. An empty series still gets its legend entry,
+// marked "(no data)". Without fixed ranges the axes cover the finite data of
+// every series, widened to nice ticks.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cryodrill/plot/axes_frame.hpp"
+#include "cryodrill/plot/canvas.hpp"
+
+namespace cryodrill::plot {
+
+// One series; x and y must have the same length.
+struct LineSeries {
+  std::string name;
+  std::vector<double> x;
+  std::vector<double> y;
+};
+
+struct LineChart {
+  std::string title;
+  std::string x_label;  // with its unit, e.g. "time (s)"
+  std::string y_label;  // e.g. "temperature (°C)"
+  std::vector<LineSeries> series;
+  std::optional<AxisRange> x_range;  // fixed ranges; automatic when absent
+  std::optional<AxisRange> y_range;
+};
+
+// Writes one chart as a PNG of `size`, atomically; returns where the plot
+// area landed. Throws std::invalid_argument for a series whose x and y differ
+// in length, std::runtime_error naming the file when it cannot be written.
+PlotFrame write_line_chart_png(const std::filesystem::path& path, const LineChart& chart,
+                               PngSize size = {});
+
+// Writes `panels` stacked top to bottom in one PNG of `size` (for quantities
+// with different units against the same time axis), their plot areas aligned;
+// returns the frame of each panel.
+std::vector<PlotFrame> write_stacked_charts_png(const std::filesystem::path& path,
+                                                const std::vector<LineChart>& panels,
+                                                PngSize size = {});
+
+}  // namespace cryodrill::plot

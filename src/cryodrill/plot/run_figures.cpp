@@ -1,0 +1,174 @@
+#include "cryodrill/plot/run_figures.hpp"
+
+#include <fmt/format.h>
+
+#include <exception>
+#include <functional>
+#include <optional>
+
+#include "cryodrill/plot/csv_columns.hpp"
+#include "cryodrill/plot/line_chart.hpp"
+
+namespace cryodrill::plot {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Thrown by a figure that lacks what it needs: the figure is skipped.
+struct Skip {
+  std::string reason;
+};
+
+// Column `y_name` of `csv` against column `x_name`, as a named series.
+LineSeries series(const CsvColumns& csv, const std::string& x_name, const std::string& y_name,
+                  std::string legend) {
+  return {std::move(legend), csv.column(x_name), csv.column(y_name)};
+}
+
+void require(const CsvColumns& csv, const std::string& name) {
+  if (!csv.has(name))
+    throw Skip{fmt::format("{} has no column {}", csv.path().filename().string(), name)};
+}
+
+// "tmp_e2_c" -> "element 2"; other tmp_ names without the prefix and suffix.
+std::string tmp_legend(std::string name) {
+  name.erase(0, 4);
+  if (name.ends_with("_c"))
+    name.erase(name.size() - 2);
+  if (name.size() > 1 && name.front() == 'e' &&
+      name.find_first_not_of("0123456789", 1) == std::string::npos)
+    return "element " + name.substr(1);
+  return name;
+}
+
+void tmp_temperatures(const fs::path& input, const fs::path& output,
+                      const RunFigureOptions& options) {
+  const CsvColumns csv = read_csv_columns(input);
+  require(csv, "time_s");
+  LineChart chart;
+  chart.title = "Tool temperature at the measurement points";
+  chart.x_label = "time (s)";
+  chart.y_label = "temperature (°C)";
+  for (const std::string& name : csv.names())
+    if (name.starts_with("tmp_"))
+      chart.series.push_back(series(csv, "time_s", name, tmp_legend(name)));
+  if (chart.series.empty())
+    throw Skip{"tool_thermal.csv has no tmp_ columns"};
+  write_line_chart_png(output, chart, options.chart_size);
+}
+
+void torque_power(const fs::path& input, const fs::path& output, const RunFigureOptions& options) {
+  const CsvColumns csv = read_csv_columns(input);
+  require(csv, "time_s");
+  require(csv, "torque_nm");
+  require(csv, "power_w");
+  LineChart torque;
+  torque.title = "Torque and power";
+  torque.x_label = "time (s)";
+  torque.y_label = "torque (N·m)";
+  torque.series.push_back(series(csv, "time_s", "torque_nm", "torque"));
+  if (csv.has("dem_torque_nm"))
+    torque.series.push_back(series(csv, "time_s", "dem_torque_nm", "DEM torque"));
+  LineChart power;
+  power.x_label = "time (s)";
+  power.y_label = "power (W)";
+  power.series.push_back(series(csv, "time_s", "power_w", "power"));
+  write_stacked_charts_png(output, {torque, power}, options.chart_size);
+}
+
+void sample_temperatures(const fs::path& input, const fs::path& output,
+                         const RunFigureOptions& options) {
+  const CsvColumns csv = read_csv_columns(input);
+  require(csv, "time_s");
+  LineChart chart;
+  chart.title = "Soil and sample temperatures";
+  chart.x_label = "time (s)";
+  chart.y_label = "temperature (°C)";
+  const std::vector<std::pair<std::string, std::string>> columns = {
+      {"sample_mean_c", "sample mean"}, {"sample_max_c", "sample max"}, {"soil_max_c", "soil max"}};
+  for (const auto& [name, legend] : columns)
+    if (csv.has(name))
+      chart.series.push_back(series(csv, "time_s", name, legend));
+  if (chart.series.empty())
+    throw Skip{"soil.csv has none of sample_mean_c, sample_max_c, soil_max_c"};
+  write_line_chart_png(output, chart, options.chart_size);
+}
+
+void section_final(const fs::path& input, const fs::path& output, const RunFigureOptions& options) {
+  const CsvColumns csv =
+      read_csv_columns(input, {"x_m", "y_m", "z_m", "radius_m", "temperature_c"});
+  for (const char* name : {"x_m", "y_m", "z_m", "radius_m", "temperature_c"})
+    require(csv, name);
+  const SectionParticles particles{csv.column("x_m"), csv.column("y_m"), csv.column("z_m"),
+                                   csv.column("radius_m"), csv.column("temperature_c")};
+  SectionPlot plot;
+  plot.title = fmt::format("Temperature at the end, section y = {} mm through the drill axis",
+                           options.axis_y_m * 1000.0);
+  plot.plane_y_m = options.axis_y_m;
+  plot.axis_x_m = options.axis_x_m;
+  plot.tool_outlines_m = options.tool_outlines_m;
+  write_section_plot_png(output, particles, plot, options.section_size);
+}
+
+struct FigureRecipe {
+  const char* file;
+  const char* input;
+  std::function<void(const fs::path&, const fs::path&, const RunFigureOptions&)> draw;
+};
+
+}  // namespace
+
+std::vector<RunFigure> render_run_figures(const fs::path& run_dir,
+                                          const RunFigureOptions& options) {
+  const std::vector<FigureRecipe> recipes = {
+      {"tmp_temperatures.png", "tool_thermal.csv", tmp_temperatures},
+      {"torque_power.png", "drilling.csv", torque_power},
+      {"sample_temperatures.png", "soil.csv", sample_temperatures},
+      {"section_final.png", "particles_final.csv", section_final},
+  };
+
+  // Each figure on its own: a skip or a failure does not stop the others.
+  std::vector<RunFigure> figures;
+  for (const FigureRecipe& recipe : recipes) {
+    RunFigure figure{recipe.file, recipe.input, FigureStatus::kWritten, ""};
+    const fs::path input = run_dir / recipe.input;
+    std::error_code error;
+    if (!fs::is_regular_file(input, error)) {
+      figure.status = FigureStatus::kSkipped;
+      figure.note = fmt::format("no {}", input.string());
+    } else {
+      try {
+        recipe.draw(input, run_dir / recipe.file, options);
+      } catch (const Skip& skip) {
+        figure.status = FigureStatus::kSkipped;
+        figure.note = skip.reason;
+      } catch (const std::exception& failure) {
+        figure.status = FigureStatus::kFailed;
+        figure.note = failure.what();
+      }
+    }
+    figures.push_back(std::move(figure));
+  }
+  return figures;
+}
+
+std::string describe_run_figures(const std::vector<RunFigure>& figures) {
+  std::string text;
+  for (const RunFigure& figure : figures) {
+    switch (figure.status) {
+      case FigureStatus::kWritten:
+        text += fmt::format("written {}\n", figure.file);
+        break;
+      case FigureStatus::kSkipped:
+        text += fmt::format("skipped {}: {}\n", figure.file, figure.note);
+        break;
+      case FigureStatus::kFailed:
+        text += fmt::format("FAILED  {}: {}\n", figure.file, figure.note);
+        break;
+    }
+  }
+  return text;
+}
+
+}  // namespace cryodrill::plot

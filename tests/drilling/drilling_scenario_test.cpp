@@ -1,0 +1,186 @@
+// A drilling scenario run end to end through the command line: a short auger
+// enters a lattice bed of 2 mm spheres. The run directory holds every file of
+// the contract, the tool is in the .pvd series beside the particles, the heat
+// budget of the DEM-torque run closes to 0.1 % of the source, and the tool's
+// mesh can be written and read back.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/mesh/stl.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+#include "support/cli.hpp"
+
+namespace cryodrill {
+namespace {
+
+namespace fs = std::filesystem;
+using test::cli;
+using test::read_text;
+using test::scratch_dir;
+using test::write_text;
+
+// Three square layers of 2 mm spheres, 1.9 mm apart (slightly overlapping,
+// so the bed is loaded from the start), inside a 16 mm cup.
+void write_lattice_bed(const fs::path& path) {
+  std::string csv = "x_m,y_m,z_m,radius_m,temperature_c,material\n";
+  const double radius = 0.001;
+  const double spacing = 0.0019;
+  for (int k = 0; k < 3; ++k)
+    for (int i = -8; i <= 8; ++i)
+      for (int j = -8; j <= 8; ++j) {
+        const double x = i * spacing;
+        const double y = j * spacing;
+        if (x * x + y * y > 0.0148 * 0.0148)
+          continue;
+        csv += fmt::format("{},{},{},{},-150,soil\n", x, y, radius + k * spacing, radius);
+      }
+  write_text(path, csv);
+}
+
+// Heat capacities scaled down 10 (soil) and 100 (rod) times so that heat
+// moves in a 0.17 s run.
+const std::string kScenario = R"(
+[output]
+timeseries_every_s = 0.01
+snapshot_every_s = 0.1
+
+[[material]]
+name = "soil"
+heat_capacity_j_kgk = 20.0
+[[material]]
+name = "steel"
+density_kg_m3 = 7850.0
+shear_modulus_pa = 8.0e10
+conductivity_w_mk = 12.7
+[[interaction]]
+materials = ["soil", "soil"]
+friction = 0.48
+[[interaction]]
+materials = ["soil", "steel"]
+friction = 0.5
+[[wall]]
+type = "plane"
+material = "steel"
+[[wall]]
+type = "cylinder"
+radius_m = 0.016
+material = "steel"
+[particles]
+csv = "bed.csv"
+
+[tool]
+material = "steel"
+[tool.auger]
+meshed_length_m = 0.04
+flight_length_m = 0.03
+sampling_length_m = 0.02
+segments_per_turn = 24
+[tool.rod]
+element_count = 40
+heat_capacity_j_kgk = 3.76
+initial_temperature_c = 20.0
+[drilling]
+rotation_rpm = 120.0
+feed_mm_min = 600.0
+depth_mm = 1.5
+keep_going_s = 0.02
+start_clearance_m = 0.0003
+)";
+
+TEST(DrillingScenario, RunDirectoryHoldsTheDrillingFilesAndTheBudgetCloses) {
+  const fs::path dir = scratch_dir("drilling_scenario");
+  write_lattice_bed(dir / "bed.csv");
+  write_text(dir / "case.toml", kScenario);
+  const fs::path run = dir / "run";
+  const test::CliResult result =
+      cli(fmt::format("run {} -o {} --threads 2", (dir / "case.toml").string(), run.string()));
+  ASSERT_EQ(result.status, 0) << result.output;
+
+  // The CSV headers of the contract (units in every name).
+  const auto header = [&](const char* file) {
+    std::ifstream in(run / file);
+    std::string line;
+    std::getline(in, line);
+    return line;
+  };
+  EXPECT_EQ(header("drilling.csv"), "time_s,depth_mm,torque_nm,axial_force_n,power_w");
+  EXPECT_EQ(header("tool_thermal.csv"), "time_s,depth_mm,tmp_e2_c,tmp_e6_c,tmp_e14_c,tmp_e21_c");
+  EXPECT_EQ(header("soil.csv")
+                .rfind("time_s,depth_mm,sample_mean_c,sample_max_c,soil_max_c,"
+                       "active_particles",
+                       0),
+            0u);
+  EXPECT_EQ(header("energy.csv").rfind("time_s,source_j,", 0), 0u);
+  EXPECT_EQ(header("tool_elements.csv").rfind("time_s,e1_c,e2_c,", 0), 0u);
+  EXPECT_TRUE(fs::exists(run / "scenario.resolved.toml"));
+  EXPECT_TRUE(fs::exists(run / "particles_final.csv"));
+
+  // The tool is part 1 of every time in the series; its .vtu has the mesh's triangles.
+  const std::string pvd = read_text(run / "particles.pvd");
+  EXPECT_NE(pvd.find("part=\"1\" file=\"snapshots/tool_00000.vtu\""), std::string::npos) << pvd;
+  const Scenario scenario = load_scenario_file(dir / "case.toml");
+  const std::size_t triangles = tool_mesh(*scenario.tool).triangles.size();
+  const std::string vtu = read_text(run / "snapshots/tool_00000.vtu");
+  EXPECT_NE(vtu.find(fmt::format("NumberOfCells=\"{}\"", triangles)), std::string::npos);
+  EXPECT_NE(vtu.find("Name=\"temperature_c\""), std::string::npos);
+
+  // summary.json: drilled to depth, heat went in, the budget closes to 0.1 %
+  // of the source (the DEM torque; round-off in practice).
+  const nlohmann::json summary = nlohmann::json::parse(read_text(run / "summary.json"));
+  const nlohmann::json& drilling = summary.at("drilling");
+  EXPECT_NEAR(drilling.at("depth_mm").get<double>(), 1.5, 1e-9);
+  const double source = drilling.at("energy_j").at("source").get<double>();
+  EXPECT_GT(source, 0.0) << "the soil resisted the tool, so the DEM torque put heat in";
+  EXPECT_LT(drilling.at("energy_balance_error_of_source").get<double>(), 1e-3);
+  EXPECT_LT(drilling.at("tmp").at("tmp_e2_c").at("final_c").get<double>(), 20.0)
+      << "the bit (at 20 C) cools in the -150 C soil: its friction heat is far smaller";
+  EXPECT_GT(summary.at("particle_steps_per_s").get<double>(), 0.0);
+}
+
+TEST(DrillingScenario, StartsAboveTheSoilUnderTheTool) {
+  const fs::path dir = scratch_dir("drilling_scenario_start");
+  write_lattice_bed(dir / "bed.csv");
+  write_text(dir / "case.toml", kScenario);
+  const Scenario scenario = load_scenario_file(dir / "case.toml");
+  const DrillingRun run = build_drilling_run(scenario);
+  // The top layer's tops are at 2 x 1.9 mm + 2 mm = 5.8 mm; the tip 0.3 mm above.
+  EXPECT_NEAR(run.settings().start_tip_height_m, 0.0058 + 0.0003, 1e-12);
+  EXPECT_NEAR(run.simulation().tool()->pose.tip_height_m, 0.0061, 1e-12);
+}
+
+TEST(DrillingScenario, MeshVerbWritesTheAugerAndDamagedStlIsAnError) {
+  const fs::path dir = scratch_dir("drilling_scenario_mesh");
+  write_lattice_bed(dir / "bed.csv");
+  write_text(dir / "case.toml", kScenario);
+  const test::CliResult written =
+      cli(fmt::format("mesh {} -o {}", (dir / "case.toml").string(), (dir / "tool.stl").string()));
+  ASSERT_EQ(written.status, 0) << written.output;
+  const Scenario scenario = load_scenario_file(dir / "case.toml");
+  EXPECT_EQ(read_stl(dir / "tool.stl").triangles.size(),
+            tool_mesh(*scenario.tool).triangles.size());
+
+  // The written STL as the tool of a scenario, then a truncated one.
+  std::string with_stl = kScenario;
+  const std::string auger_table =
+      "[tool.auger]\nmeshed_length_m = 0.04\nflight_length_m = 0.03\nsampling_length_m = "
+      "0.02\nsegments_per_turn = 24\n";
+  with_stl.replace(with_stl.find(auger_table), auger_table.size(), "stl = \"tool.stl\"\n");
+  write_text(dir / "stl.toml", with_stl);
+  EXPECT_EQ(cli("check " + (dir / "stl.toml").string()).status, 0);
+  const std::string bytes = read_text(dir / "tool.stl");
+  write_text(dir / "tool.stl", bytes.substr(0, bytes.size() - 20));
+  const test::CliResult damaged =
+      cli(fmt::format("run {} -o {}", (dir / "stl.toml").string(), (dir / "run").string()));
+  EXPECT_NE(damaged.status, 0);
+  EXPECT_NE(damaged.output.find("tool.stl"), std::string::npos) << damaged.output;
+}
+
+}  // namespace
+}  // namespace cryodrill
