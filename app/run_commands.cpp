@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/sim/build.hpp"
 #include "cryodrill/sim/run.hpp"
@@ -23,13 +24,10 @@ struct RunArguments {
 };
 
 void run_command(const RunArguments& args) {
-  const Scenario scenario = load_scenario_or_demo(args.scenario, args.overrides);
-  if (scenario.sample && scenario.sample->from.empty())
-    throw std::runtime_error(fmt::format(
-        "{} describes a sample to prepare: run `cryodrill prepare {} -o SAMPLE.ckpt`, then "
-        "start a scenario from it with [sample] from = \"SAMPLE.ckpt\"",
-        args.scenario, args.scenario));
-  set_threads(args.threads, scenario);
+  const Scenario loaded = load_scenario_or_demo(args.scenario, args.overrides);
+  set_threads(args.threads, loaded);
+  // A sample to prepare is prepared once and cached.
+  const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cerr);
   const RunReport report =
       run_scenario(scenario, {args.output_dir, &std::cerr, isatty(STDERR_FILENO) == 1});
   std::cout << fmt::format(

@@ -3,6 +3,8 @@
 // from it, and misuse exits non-zero with a message.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -104,16 +106,24 @@ TEST(SamplePrepareCli, PrepareWritesTheSampleAndARunStartsFromIt) {
       << mismatched.output;
 }
 
-TEST(SamplePrepareCli, MisuseIsReported) {
+TEST(SamplePrepareCli, RunPreparesAndCachesAndMisuseIsReported) {
   const fs::path dir = fs::temp_directory_path() / "cryodrill_prepare_cli_misuse";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "tiny.toml") << kMaterials << kTinySample;
 
-  // run on a sample to prepare says what to do.
-  const Result run = cli("run " + (dir / "tiny.toml").string() + " -o " + (dir / "run").string());
-  EXPECT_NE(run.status, 0);
-  EXPECT_NE(run.output.find("cryodrill prepare"), std::string::npos) << run.output;
+  // run on a sample to prepare prepares it into the cache, then starts from
+  // it; a second run finds it there.
+  setenv("CRYODRILL_CACHE", (dir / "cache").c_str(), 1);
+  const std::string run_command = "run " + (dir / "tiny.toml").string() +
+                                  " --set simulation.duration_s=0.001 -o " + (dir / "run").string();
+  const Result run = cli(run_command);
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_NE(run.output.find("preparing the sample"), std::string::npos) << run.output;
+  const Result again = cli(run_command);
+  EXPECT_EQ(again.status, 0) << again.output;
+  EXPECT_NE(again.output.find("the prepared sample is cached"), std::string::npos) << again.output;
+  unsetenv("CRYODRILL_CACHE");
 
   // prepare needs -o, and a [sample] to generate.
   EXPECT_NE(cli("prepare " + (dir / "tiny.toml").string()).status, 0);

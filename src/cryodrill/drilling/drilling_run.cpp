@@ -74,7 +74,7 @@ DrillingRun::DrillingRun(Simulation simulation, ToolBody tool, const DrillingSet
   state_.soil_surface_m = soil_surface_height();
   state_.torque_nm =
       settings_.torque_source == TorqueSource::kDem ? 0.0 : prescribed_torque_nm(0.0);
-  state_.power_w = state_.torque_nm * std::abs(omega_);
+  state_.power_w = state_.torque_nm * std::abs(omega_) / settings_.time_scale;
 
   // Output tables and their first rows.
   if (!output_dir.empty()) {
@@ -169,7 +169,8 @@ void DrillingRun::step_rod() {
   const double torque = settings_.torque_source == TorqueSource::kDem
                             ? dem_torque
                             : mean_prescribed_torque(std::max(rod_time_, 0.0), now);
-  const double power = torque * std::abs(omega_);
+  // At the physical rpm: omega / S under time scaling.
+  const double power = torque * std::abs(omega_) / settings_.time_scale;
 
   // Buried elements: the whole span below the local soil surface.
   const double tip = simulation_.tool()->pose.tip_height_m;
@@ -186,7 +187,7 @@ void DrillingRun::step_rod() {
   std::copy(temperatures.begin(), temperatures.end(), tool.element_temperature_k.begin());
 
   // The interval's means, and a fresh interval.
-  state_.time_s = now;
+  state_.time_s = physical_time();
   state_.depth_m = settings_.start_tip_height_m - tip;
   state_.torque_nm = torque;
   state_.dem_torque_nm = dem_torque;
@@ -198,7 +199,7 @@ void DrillingRun::step_rod() {
   dem_torque_sum_ = 0.0;
   axial_force_sum_ = 0.0;
   rod_time_ = now;
-  if (now >= next_output_s_ || now >= next_elements_s_)
+  if (physical_time() >= next_output_s_ || physical_time() >= next_elements_s_)
     write_rows(false);
 }
 
@@ -249,14 +250,20 @@ DrillingEnergy DrillingRun::energy() const {
   energy.walls_j = simulation_.wall_heat_j() - initial_wall_heat_j_;
   energy.tool_stored_j = rod_.stored_heat_change_j();
   energy.soil_stored_j = simulation_.diagnostics().heat_content_j - initial_soil_heat_j_;
+  // Physical energies: x S under time scaling (heat capacities are / S).
+  const double scale = settings_.time_scale;
+  for (double* e :
+       {&energy.source_j, &energy.soil_exchange_j, &energy.environment_j, &energy.tool_heat_j,
+        &energy.walls_j, &energy.tool_stored_j, &energy.soil_stored_j})
+    *e *= scale;
   energy.balance_error_j = energy.source_j + energy.environment_j + energy.walls_j -
                            (energy.tool_stored_j + energy.soil_stored_j);
   return energy;
 }
 
 void DrillingRun::write_rows(bool force) {
-  const double now = time();
-  rows_written_time_ = now;
+  rows_written_time_ = time();
+  const double now = physical_time();  // the rows' time and the intervals are physical
   const bool series = force || now >= next_output_s_;
   const bool elements = force || now >= next_elements_s_;
   if (series)

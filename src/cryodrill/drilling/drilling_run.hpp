@@ -40,7 +40,8 @@
 
 namespace cryodrill {
 
-// Cumulative heat since the run's start, J, at the last heat update.
+// Cumulative heat since the run's start, J, at the last heat update
+// (physical: x S under time scaling).
 struct DrillingEnergy {
   double source_j = 0.0;         // P = M omega into the bit (rod ledger)
   double soil_exchange_j = 0.0;  // soil into the tool, the rod's account
@@ -55,7 +56,7 @@ struct DrillingEnergy {
 
 // The drilling quantities of the last heat interval (written at each heat update).
 struct DrillingState {
-  double time_s = 0.0;          // run time of the last heat update
+  double time_s = 0.0;          // physical run time of the last heat update
   double depth_m = 0.0;         // start tip height - tip height
   double torque_nm = 0.0;       // M used for the source (interval mean)
   double dem_torque_nm = 0.0;   // DEM drilling torque (interval mean)
@@ -98,6 +99,9 @@ class DrillingRun {
 
   // Run time, s: the simulation's time since the run's start.
   double time() const { return simulation_.time() - start_time_; }
+  // The physical time it stands for: time() x the time scale S. The CSV
+  // rows, their intervals and energy() are physical.
+  double physical_time() const { return settings_.time_scale * time(); }
   // End of the feed, and of the run (feed end + keep_going_s), run time s.
   double feed_end_s() const { return feed_end_; }
   double end_time_s() const { return feed_end_ + settings_.keep_going_s; }

@@ -36,6 +36,9 @@ void validate(const DrillingSettings& s) {
   require(std::isfinite(s.axis_x_m) && std::isfinite(s.axis_y_m), "axis_x_m",
           "the axis must be finite");
 
+  require(std::isfinite(s.time_scale) && s.time_scale >= 1.0, "time_scale",
+          "must be finite and >= 1");
+
   // Torque.
   if (s.torque_source == TorqueSource::kConstant)
     require(std::isfinite(s.prescribed_torque_nm), "prescribed_torque_nm", "must be finite");

@@ -472,7 +472,7 @@ std::string read_material_reference(const TableReader& reader, std::string_view 
 SimulationSettings read_simulation(const Origins& origins, const toml::table& table) {
   const TableReader reader(origins, table, "simulation",
                            {"duration_s", "time_step_s", "rayleigh_fraction", "gravity_m_s2",
-                            "thermal_every", "neighbor_skin_m", "threads"});
+                            "thermal_every", "neighbor_skin_m", "threads", "time_scale"});
   SimulationSettings simulation;
   simulation.duration_s = reader.number("duration_s", simulation.duration_s, kPositive);
   simulation.time_step_s = reader.number("time_step_s", simulation.time_step_s, kNonNegative);
@@ -484,6 +484,8 @@ SimulationSettings read_simulation(const Origins& origins, const toml::table& ta
   simulation.neighbor_skin_m =
       reader.number("neighbor_skin_m", simulation.neighbor_skin_m, kNonNegative);
   simulation.threads = static_cast<int>(reader.integer("threads", simulation.threads, 0, kIntMax));
+  simulation.time_scale =
+      reader.number("time_scale", simulation.time_scale, {1.0, true, 1.0e4, true});
   return simulation;
 }
 
@@ -1841,6 +1843,7 @@ std::string resolved_toml(const Scenario& scenario) {
   line("thermal_every", fmt::format("{}", simulation.thermal_every));
   line("neighbor_skin_m", format_number(simulation.neighbor_skin_m));
   line("threads", fmt::format("{}", simulation.threads));
+  line("time_scale", format_number(simulation.time_scale));
 
   out += "\n[output]\n";
   line("timeseries_every_s", format_number(scenario.output.timeseries_every_s));

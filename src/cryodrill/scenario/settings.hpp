@@ -29,6 +29,10 @@ struct SimulationSettings {
   int thermal_every = 0;         // mechanical steps per thermal update; 0: derived
   double neighbor_skin_m = 0.0;  // Verlet skin; 0: 0.4 x smallest radius
   int threads = 0;               // OpenMP threads; 0: the OpenMP default (CLI --threads wins)
+  // Time scaling S (DESIGN.md 1.6): the mechanics run S times faster (rpm and
+  // feed x S) and every heat capacity is divided by S, so the thermal history
+  // is compressed by S; every output is in physical time. 1: off.
+  double time_scale = 1.0;
 };
 
 struct OutputSettings {

@@ -19,8 +19,12 @@ MaterialTable build_material_table(const Scenario& scenario) {
     m.shear_modulus_pa = s.shear_modulus_pa;
     m.poisson_ratio = s.poisson_ratio;
     m.conductivity_w_mk = s.conductivity_w_mk;
-    m.heat_capacity.constant_j_kgk = s.heat_capacity_j_kgk;
+    // Time scaling: every heat capacity divided by S (DESIGN.md 1.6).
+    const double scale = scenario.simulation.time_scale;
+    m.heat_capacity.constant_j_kgk = s.heat_capacity_j_kgk / scale;
     m.heat_capacity.table = s.heat_capacity_table_k;
+    for (auto& [temperature_k, heat_capacity] : m.heat_capacity.table)
+      heat_capacity /= scale;
     table.add(std::move(m));
   }
   for (const InteractionSettings& s : scenario.interactions) {
@@ -79,6 +83,9 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   c.rayleigh_fraction = s.rayleigh_fraction;
   c.gravity_m_s2 = s.gravity_m_s2;
   c.thermal_every = s.thermal_every;
+  // Rows are taken at heat updates: at least four heat updates per row, in
+  // the simulation's time (physical / S).
+  c.max_thermal_interval_s = scenario.output.timeseries_every_s / s.time_scale / 4.0;
   c.neighbor_skin_m = s.neighbor_skin_m;
   return c;
 }

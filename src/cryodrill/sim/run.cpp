@@ -16,6 +16,7 @@
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/plot/run_figures.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "cryodrill/sim/build.hpp"
 
@@ -93,14 +94,14 @@ class DrillingRecord {
   void heat_update(const DrillingRun& run) {
     const std::vector<std::size_t>& tmps = run.settings().measurement_elements;
     for (std::size_t k = 0; k < tmps.size(); ++k)
-      tmp_peaks_[k].add(run.rod().temperatures_k()[tmps[k]], run.time());
+      tmp_peaks_[k].add(run.rod().temperatures_k()[tmps[k]], run.physical_time());
   }
 
   // A row of soil.csv (and the sample peaks).
   void row(const DrillingRun& run) {
     const Simulation& sim = run.simulation();
     last_ = soil_state(sim.particles(), *sim.tool(), region_);
-    const double t = run.time();
+    const double t = run.physical_time();
     if (last_.sample_particles > 0) {
       sample_mean_peak_.add(last_.sample_mean_k, t);
       sample_max_peak_.add(last_.sample_max_k, t);
@@ -118,9 +119,9 @@ class DrillingRecord {
 
   json summary(const DrillingRun& run) const {
     json j;
-    j["time_s"] = run.time();
+    j["time_s"] = run.physical_time();
     j["depth_mm"] = 1e3 * run.state().depth_m;
-    j["feed_end_s"] = run.feed_end_s();
+    j["feed_end_s"] = run.settings().time_scale * run.feed_end_s();
     json tmps = json::object();
     const std::vector<std::size_t>& elements = run.settings().measurement_elements;
     for (std::size_t k = 0; k < elements.size(); ++k)
@@ -191,12 +192,14 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (drilling)
     record.emplace(*drilling, *scenario.tool, dir);
 
-  // Run time (0 at the start) and where the run ends.
+  // Physical run time (0 at the start; the simulation's x S under time
+  // scaling) and where the run ends.
+  const double scale = scenario.simulation.time_scale;
   const double start_time = sim.time();
-  const auto now = [&] { return sim.time() - start_time; };
+  const auto now = [&] { return scale * (sim.time() - start_time); };
   double end_s = scenario.simulation.duration_s;
   if (drilling) {
-    end_s = drilling->end_time_s();
+    end_s = scale * drilling->end_time_s();
     if (scenario.tool->stop_at_s > 0.0)
       end_s = std::min(end_s, scenario.tool->stop_at_s);
   }
@@ -233,14 +236,18 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   const std::uint64_t start_steps = sim.step_count();
   const double start_wall = omp_get_wtime();
   double last_progress_wall = start_wall;
-  if (options.progress)
+  if (options.progress) {
+    const std::string drilled =
+        drilling ? fmt::format(" (drilling {:.1f} mm)",
+                               1e3 * drilling->settings().feed_m_s *
+                                   std::min(end_s / scale, drilling->feed_end_s()))
+                 : "";
+    const std::string scaled = scale != 1.0 ? fmt::format(", time scale S = {}", scale) : "";
     *options.progress << fmt::format(
-        "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}, {} threads\n",
-        sim.particles().size(), sim.time_step(), std::ceil(end_s / sim.time_step()), end_s,
-        drilling ? fmt::format(" (drilling {:.1f} mm)", 1e3 * drilling->settings().feed_m_s *
-                                                            std::min(end_s, drilling->feed_end_s()))
-                 : "",
-        omp_get_max_threads());
+        "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}, {} threads\n",
+        sim.particles().size(), sim.time_step(), std::ceil(end_s / scale / sim.time_step()), end_s,
+        drilled, scaled, omp_get_max_threads());
+  }
   const auto report_progress = [&] {
     const double wall = omp_get_wtime();
     const double elapsed = wall - start_wall;
@@ -313,7 +320,8 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   summary["particles"] = report.particles;
   summary["steps"] = report.steps;
   summary["time_step_s"] = sim.time_step();
-  summary["simulated_s"] = now();
+  summary["simulated_s"] = now();  // physical
+  summary["time_scale"] = scale;
   summary["threads"] = omp_get_max_threads();
   summary["wall_time_s"] = wall;
   summary["particle_steps_per_s"] = report.particle_steps_per_s;
@@ -328,6 +336,25 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (drilling)
     summary["drilling"] = record->summary(*drilling);
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
+
+  // The figures (docs/figures.md); a figure that fails does not fail the run.
+  plot::RunFigureOptions figures;
+  if (const ToolBody* tool = sim.tool()) {
+    // The tool's silhouette in the section: its bounding cylinder.
+    const ToolPose& pose = tool->pose;
+    figures.axis_x_m = pose.axis_x_m;
+    figures.axis_y_m = pose.axis_y_m;
+    const double r = tool->bounding_radius_m();
+    const double bottom = pose.tip_height_m + tool->min_z_m();
+    const double top = pose.tip_height_m + tool->max_z_m();
+    figures.tool_outlines_m.push_back({{pose.axis_x_m - r, bottom},
+                                       {pose.axis_x_m + r, bottom},
+                                       {pose.axis_x_m + r, top},
+                                       {pose.axis_x_m - r, top}});
+  }
+  const std::string drawn = plot::describe_run_figures(plot::render_run_figures(dir, figures));
+  if (options.progress)
+    *options.progress << drawn;
   return report;
 }
 

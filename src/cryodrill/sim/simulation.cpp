@@ -46,7 +46,8 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
       particles_(std::move(particles)),
       walls_(std::move(walls)),
       gravity_(config.gravity_m_s2),
-      fixed_thermal_every_(config.thermal_every) {
+      fixed_thermal_every_(config.thermal_every),
+      max_thermal_interval_s_(config.max_thermal_interval_s) {
   const std::size_t n = particles_.size();
   if (n == 0)
     throw std::invalid_argument("a simulation needs at least one particle");
@@ -485,7 +486,9 @@ void Simulation::update_heat(double dt_heat) {
   if (fixed_thermal_every_ > 0) {
     thermal_every_ = fixed_thermal_every_;
   } else {
-    const double steps = kThermalFraction * min_time_constant / time_step_;
+    double steps = kThermalFraction * min_time_constant / time_step_;
+    if (max_thermal_interval_s_ > 0.0)
+      steps = std::min(steps, max_thermal_interval_s_ / time_step_);
     thermal_every_ =
         steps >= kMaxThermalEvery ? kMaxThermalEvery : std::max(1, static_cast<int>(steps));
   }

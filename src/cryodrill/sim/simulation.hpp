@@ -38,7 +38,11 @@ struct SimulationConfig {
   double time_step_s = 0.0;  // 0: rayleigh_fraction x Rayleigh time of the smallest particle
   double rayleigh_fraction = 0.2;
   Vec3 gravity_m_s2 = {0.0, 0.0, -9.81};
-  int thermal_every = 0;         // mechanical steps per heat update; 0: derived each update
+  int thermal_every = 0;  // mechanical steps per heat update; 0: derived each update
+  // A derived interval is also kept at or below this (s of simulation time;
+  // 0: no limit but kMaxThermalEvery), so that outputs taken at heat updates
+  // come as often as asked.
+  double max_thermal_interval_s = 0.0;
   double neighbor_skin_m = 0.0;  // 0: 0.4 x smallest radius
 };
 
@@ -208,9 +212,10 @@ class Simulation {
   Vec3 gravity_;
   double time_step_ = 0.0;
   double skin_ = 0.0;
-  double max_radius_ = 0.0;      // m, of any particle
-  int fixed_thermal_every_ = 0;  // from the config; 0: derived
-  int thermal_every_ = 1;        // the current N
+  double max_radius_ = 0.0;              // m, of any particle
+  int fixed_thermal_every_ = 0;          // from the config; 0: derived
+  double max_thermal_interval_s_ = 0.0;  // s; 0: none
+  int thermal_every_ = 1;                // the current N
   int steps_since_heat_ = 0;
   double time_ = 0.0;
   std::uint64_t step_count_ = 0;

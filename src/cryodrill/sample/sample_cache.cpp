@@ -1,0 +1,78 @@
+#include "cryodrill/sample/sample_cache.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <ostream>
+
+#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/sample/prepare.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+
+namespace cryodrill {
+
+std::filesystem::path default_sample_cache() {
+  if (const char* dir = std::getenv("CRYODRILL_CACHE"); dir && *dir)
+    return dir;
+  if (const char* dir = std::getenv("XDG_CACHE_HOME"); dir && *dir)
+    return std::filesystem::path(dir) / "cryodrill";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache" / "cryodrill";
+  return ".cryodrill-cache";
+}
+
+std::uint64_t sample_preparation_hash(const Scenario& scenario) {
+  // Only what the preparation reads: drop the drill, the outputs, the run's
+  // threads and time scale, and the source's name.
+  Scenario shaping = scenario;
+  shaping.tool.reset();
+  shaping.output = OutputSettings{};
+  shaping.simulation.threads = 0;
+  shaping.simulation.time_scale = 1.0;
+  shaping.simulation.duration_s = SimulationSettings{}.duration_s;
+  shaping.source = "sample";
+  // The preparation is isothermal: conductivities and heat capacities do not
+  // shape it, so the paper's cases that differ only in them share a sample.
+  for (MaterialSettings& material : shaping.materials) {
+    material.conductivity_w_mk = MaterialSettings{}.conductivity_w_mk;
+    material.heat_capacity_j_kgk = MaterialSettings{}.heat_capacity_j_kgk;
+    material.heat_capacity_table_k.clear();
+  }
+  return settings_hash(resolved_toml(shaping));
+}
+
+Scenario with_prepared_sample(const Scenario& scenario, const std::filesystem::path& cache,
+                              std::ostream* progress) {
+  if (!scenario.sample || !scenario.sample->from.empty())
+    return scenario;
+  const SampleSettings& sample = *scenario.sample;
+  const std::filesystem::path checkpoint =
+      cache / "samples" / fmt::format("{:016x}", sample_preparation_hash(scenario)) / "sample.ckpt";
+  if (std::filesystem::exists(checkpoint)) {
+    if (progress)
+      *progress << fmt::format("cryodrill: the prepared sample is cached: {}\n",
+                               checkpoint.string());
+  } else {
+    if (progress)
+      *progress << fmt::format("cryodrill: preparing the sample (cached as {})\n",
+                               checkpoint.string());
+    std::filesystem::create_directories(checkpoint.parent_path());
+    const PreparedSample prepared = prepare_sample(scenario, {progress});
+    write_prepared_sample(checkpoint, prepared, scenario);
+  }
+
+  Scenario started = scenario;
+  started.sample = SampleSettings{};
+  started.sample->from = checkpoint;
+  WallSettings floor;
+  floor.type = WallType::kPlane;
+  floor.material = sample.wall_material;
+  WallSettings container;
+  container.type = WallType::kCylinder;
+  container.radius_m = sample.container_radius_m;
+  container.material = sample.wall_material;
+  started.walls = {floor, container};
+  return started;
+}
+
+}  // namespace cryodrill

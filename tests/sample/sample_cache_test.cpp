@@ -1,0 +1,45 @@
+// The cache key of a prepared sample: what shapes the packing changes it,
+// what does not (thermal properties, threads, time scale, the drill) does not.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cryodrill/sample/sample_cache.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+
+namespace cryodrill {
+namespace {
+
+Scenario paper_case(const std::vector<std::string>& overrides = {}) {
+  return load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/paper/air_3wt.toml", overrides);
+}
+
+TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
+  const std::uint64_t key = sample_preparation_hash(paper_case());
+  // Not shaping: the particles' conductivity and heat capacity, the threads,
+  // the time scale, the drilling.
+  EXPECT_EQ(
+      sample_preparation_hash(paper_case(
+          {"material.0.conductivity_w_mk=4.5", "material.0.heat_capacity_j_kgk=297.9",
+           "simulation.threads=2", "simulation.time_scale=10.0", "drilling.feed_mm_min=25.0"})),
+      key);
+  // Shaping: the container, a zone, the shear modulus, the friction, the step.
+  for (const std::string& change :
+       {"sample.height_m=0.12", "sample.zone.0.diameter_m=0.0012",
+        "material.0.shear_modulus_pa=5.0e7", "interaction.0.friction=0.3",
+        "simulation.rayleigh_fraction=0.3"})
+    EXPECT_NE(sample_preparation_hash(paper_case({change})), key) << change;
+}
+
+TEST(SampleCache, OtherScenariosPassThrough) {
+  // A scenario without a sample to prepare comes back as it is.
+  const Scenario demo_like = load_scenario_string(
+      "[[material]]\nname = \"soil\"\n[[interaction]]\nmaterials = [\"soil\", \"soil\"]\n"
+      "[particles.generate]\ncount = 1\nmaterial = \"soil\"\nregion = { type = \"box\", "
+      "min_m = [0.0, 0.0, 0.0], max_m = [0.01, 0.01, 0.01] }\n",
+      "bed.toml", "/");
+  EXPECT_FALSE(with_prepared_sample(demo_like, "/nonexistent").sample.has_value());
+}
+
+}  // namespace
+}  // namespace cryodrill
