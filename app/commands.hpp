@@ -13,7 +13,7 @@
 
 namespace cryodrill::cli {
 
-// run, check (run_commands.cpp).
+// run, resume, check (run_commands.cpp).
 void add_run_commands(CLI::App& app);
 // prepare (prepare_command.cpp).
 void add_prepare_command(CLI::App& app);
@@ -23,6 +23,8 @@ void add_mesh_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 // sublimation (sublimation_command.cpp).
 void add_sublimation_command(CLI::App& app);
+// compare (compare_command.cpp).
+void add_compare_command(CLI::App& app);
 
 // Shared by the verbs that read a scenario: the file (the built-in demo when
 // `path` is empty) with its --set overrides.

@@ -1,6 +1,9 @@
-// cryodrill run, cryodrill check.
+// cryodrill run, cryodrill resume, cryodrill check.
 #include <fmt/format.h>
+#include <omp.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <iostream>
 #include <memory>
@@ -16,6 +19,37 @@ namespace cryodrill::cli {
 
 namespace {
 
+// SIGINT and SIGTERM ask the run to stop cleanly: it finishes its step,
+// writes its checkpoint and returns.
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void request_stop(int) {
+  stop_requested = 1;
+}
+
+RunOptions run_options(const std::string& output_dir) {
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  RunOptions options;
+  options.output_dir = output_dir;
+  options.progress = &std::cerr;
+  options.progress_is_terminal = isatty(STDERR_FILENO) == 1;
+  options.should_stop = [] { return stop_requested != 0; };
+  return options;
+}
+
+void print_report(const RunReport& report, const std::string& output_dir) {
+  if (report.stopped)
+    throw std::runtime_error(
+        fmt::format("stopped at t = {:.6g} s; continue with `cryodrill resume {}`",
+                    report.end_time_s, output_dir));
+  std::cout << fmt::format(
+      "done: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s); mean {:.2f} C, max "
+      "{:.2f} C; output in {}\n",
+      report.particles, report.steps, report.wall_time_s, report.particle_steps_per_s,
+      report.final_state.mean_temperature_k - kCelsiusToKelvin,
+      report.final_state.max_temperature_k - kCelsiusToKelvin, output_dir);
+}
+
 struct RunArguments {
   std::string scenario;
   std::string output_dir = "run";
@@ -28,14 +62,18 @@ void run_command(const RunArguments& args) {
   set_threads(args.threads, loaded);
   // A sample to prepare is prepared once and cached.
   const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cerr);
-  const RunReport report =
-      run_scenario(scenario, {args.output_dir, &std::cerr, isatty(STDERR_FILENO) == 1});
-  std::cout << fmt::format(
-      "done: {} particles, {} steps in {:.1f} s ({:.3g} particle-steps/s); mean {:.2f} C, max "
-      "{:.2f} C; output in {}\n",
-      report.particles, report.steps, report.wall_time_s, report.particle_steps_per_s,
-      report.final_state.mean_temperature_k - kCelsiusToKelvin,
-      report.final_state.max_temperature_k - kCelsiusToKelvin, args.output_dir);
+  print_report(run_scenario(scenario, run_options(args.output_dir)), args.output_dir);
+}
+
+struct ResumeArguments {
+  std::string run_dir;
+  int threads = 0;
+};
+
+void resume_command(const ResumeArguments& args) {
+  if (args.threads > 0)
+    omp_set_num_threads(args.threads);
+  print_report(resume_run(run_options(args.run_dir)), args.run_dir);
 }
 
 void check_command(const RunArguments& args) {
@@ -65,6 +103,18 @@ void add_run_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   run->add_option("--set", run_args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   run->callback([run_args] { run_command(*run_args); });
+
+  auto resume_args = std::make_shared<ResumeArguments>();
+  CLI::App* resume =
+      app.add_subcommand("resume", "Continue a stopped run from RUN_DIR/checkpoint.ckpt");
+  resume->add_option("run_dir", resume_args->run_dir, "Run directory of the stopped run")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  resume
+      ->add_option("--threads", resume_args->threads,
+                   "OpenMP threads (default: OpenMP's; results do not depend on it)")
+      ->check(CLI::PositiveNumber);
+  resume->callback([resume_args] { resume_command(*resume_args); });
 
   auto check_args = std::make_shared<RunArguments>();
   CLI::App* check = app.add_subcommand("check", "Validate a scenario without running it");

@@ -16,88 +16,23 @@
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
+#include "support/drilling_case.hpp"
 
 namespace cryodrill {
 namespace {
 
 namespace fs = std::filesystem;
 using test::cli;
+using test::kDrillingScenario;
 using test::read_text;
 using test::scratch_dir;
+using test::write_lattice_bed;
 using test::write_text;
-
-// Three square layers of 2 mm spheres, 1.9 mm apart (slightly overlapping,
-// so the bed is loaded from the start), inside a 16 mm cup.
-void write_lattice_bed(const fs::path& path) {
-  std::string csv = "x_m,y_m,z_m,radius_m,temperature_c,material\n";
-  const double radius = 0.001;
-  const double spacing = 0.0019;
-  for (int k = 0; k < 3; ++k)
-    for (int i = -8; i <= 8; ++i)
-      for (int j = -8; j <= 8; ++j) {
-        const double x = i * spacing;
-        const double y = j * spacing;
-        if (x * x + y * y > 0.0148 * 0.0148)
-          continue;
-        csv += fmt::format("{},{},{},{},-150,soil\n", x, y, radius + k * spacing, radius);
-      }
-  write_text(path, csv);
-}
-
-// Heat capacities scaled down 10 (soil) and 100 (rod) times so that heat
-// moves in a 0.17 s run.
-const std::string kScenario = R"(
-[output]
-timeseries_every_s = 0.01
-snapshot_every_s = 0.1
-
-[[material]]
-name = "soil"
-heat_capacity_j_kgk = 20.0
-[[material]]
-name = "steel"
-density_kg_m3 = 7850.0
-shear_modulus_pa = 8.0e10
-conductivity_w_mk = 12.7
-[[interaction]]
-materials = ["soil", "soil"]
-friction = 0.48
-[[interaction]]
-materials = ["soil", "steel"]
-friction = 0.5
-[[wall]]
-type = "plane"
-material = "steel"
-[[wall]]
-type = "cylinder"
-radius_m = 0.016
-material = "steel"
-[particles]
-csv = "bed.csv"
-
-[tool]
-material = "steel"
-[tool.auger]
-meshed_length_m = 0.04
-flight_length_m = 0.03
-sampling_length_m = 0.02
-segments_per_turn = 24
-[tool.rod]
-element_count = 40
-heat_capacity_j_kgk = 3.76
-initial_temperature_c = 20.0
-[drilling]
-rotation_rpm = 120.0
-feed_mm_min = 600.0
-depth_mm = 1.5
-keep_going_s = 0.02
-start_clearance_m = 0.0003
-)";
 
 TEST(DrillingScenario, RunDirectoryHoldsTheDrillingFilesAndTheBudgetCloses) {
   const fs::path dir = scratch_dir("drilling_scenario");
   write_lattice_bed(dir / "bed.csv");
-  write_text(dir / "case.toml", kScenario);
+  write_text(dir / "case.toml", kDrillingScenario);
   const fs::path run = dir / "run";
   const test::CliResult result =
       cli(fmt::format("run {} -o {} --threads 2", (dir / "case.toml").string(), run.string()));
@@ -147,7 +82,7 @@ TEST(DrillingScenario, RunDirectoryHoldsTheDrillingFilesAndTheBudgetCloses) {
 TEST(DrillingScenario, StartsAboveTheSoilUnderTheTool) {
   const fs::path dir = scratch_dir("drilling_scenario_start");
   write_lattice_bed(dir / "bed.csv");
-  write_text(dir / "case.toml", kScenario);
+  write_text(dir / "case.toml", kDrillingScenario);
   const Scenario scenario = load_scenario_file(dir / "case.toml");
   const DrillingRun run = build_drilling_run(scenario);
   // The top layer's tops are at 2 x 1.9 mm + 2 mm = 5.8 mm; the tip 0.3 mm above.
@@ -158,7 +93,7 @@ TEST(DrillingScenario, StartsAboveTheSoilUnderTheTool) {
 TEST(DrillingScenario, MeshVerbWritesTheAugerAndDamagedStlIsAnError) {
   const fs::path dir = scratch_dir("drilling_scenario_mesh");
   write_lattice_bed(dir / "bed.csv");
-  write_text(dir / "case.toml", kScenario);
+  write_text(dir / "case.toml", kDrillingScenario);
   const test::CliResult written =
       cli(fmt::format("mesh {} -o {}", (dir / "case.toml").string(), (dir / "tool.stl").string()));
   ASSERT_EQ(written.status, 0) << written.output;
@@ -167,7 +102,7 @@ TEST(DrillingScenario, MeshVerbWritesTheAugerAndDamagedStlIsAnError) {
             tool_mesh(*scenario.tool).triangles.size());
 
   // The written STL as the tool of a scenario, then a truncated one.
-  std::string with_stl = kScenario;
+  std::string with_stl = kDrillingScenario;
   const std::string auger_table =
       "[tool.auger]\nmeshed_length_m = 0.04\nflight_length_m = 0.03\nsampling_length_m = "
       "0.02\nsegments_per_turn = 24\n";

@@ -278,7 +278,7 @@ TEST_F(CheckpointTest, WrongMagicIsRefused) {
 TEST_F(CheckpointTest, WrongVersionIsRefused) {
   const fs::path path = write_small("small.ckpt");
   std::string bytes = read_bytes(path);
-  store<std::uint32_t>(bytes, 16, 2);
+  store<std::uint32_t>(bytes, 16, 3);
 
   // The version bytes alone: the checksum no longer matches.
   write_bytes(path, bytes);
@@ -287,7 +287,17 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 2, this build reads version 1"));
+  EXPECT_TRUE(contains(error_for(path), "version 3, this build reads versions 1 to 2"));
+}
+
+TEST_F(CheckpointTest, DriverStateRoundTrips) {
+  const Simulation sim = make_small();
+  const fs::path path = dir_ / "driver.ckpt";
+  const std::string state = std::string("{\"rows\": 3}") + '\0' + "binary tail";
+  write_checkpoint(path, {kCheckpointVersion, 0, "run", state}, sim.snapshot());
+  CheckpointHeader header;
+  read_checkpoint(path, 0, &header);
+  EXPECT_EQ(header.driver_state, state);
 }
 
 TEST_F(CheckpointTest, OtherSettingsAreRefused) {

@@ -1,5 +1,8 @@
 #include "cryodrill/drilling/drilling_run.hpp"
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -77,27 +80,90 @@ DrillingRun::DrillingRun(Simulation simulation, ToolBody tool, const DrillingSet
   state_.power_w = state_.torque_nm * std::abs(omega_) / settings_.time_scale;
 
   // Output tables and their first rows.
-  if (!output_dir.empty()) {
-    std::filesystem::create_directories(output_dir);
-    std::vector<std::string> drilling = {"time_s", "depth_mm", "torque_nm", "axial_force_n",
-                                         "power_w"};
-    if (settings_.torque_source != TorqueSource::kDem)
-      drilling.push_back("dem_torque_nm");
-    std::vector<std::string> thermal = {"time_s", "depth_mm"};
-    for (std::size_t e : settings_.measurement_elements)
-      thermal.push_back("tmp_e" + std::to_string(e + 1) + "_c");
-    std::vector<std::string> elements = {"time_s"};
-    for (std::size_t e = 0; e < rod_.element_count(); ++e)
-      elements.push_back("e" + std::to_string(e + 1) + "_c");
-    drilling_csv_.emplace(output_dir / "drilling.csv", std::move(drilling));
-    thermal_csv_.emplace(output_dir / "tool_thermal.csv", std::move(thermal));
-    elements_csv_.emplace(output_dir / "tool_elements.csv", std::move(elements));
-    energy_csv_.emplace(
-        output_dir / "energy.csv",
-        std::vector<std::string>{"time_s", "source_j", "soil_exchange_j", "environment_j",
-                                 "walls_j", "tool_stored_j", "soil_stored_j", "balance_error_j"});
-  }
+  if (!output_dir.empty())
+    open_tables(output_dir, nullptr);
   write_rows(true);
+}
+
+void DrillingRun::open_tables(const std::filesystem::path& dir, const TableRows* keep) {
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> drilling = {"time_s", "depth_mm", "torque_nm", "axial_force_n",
+                                       "power_w"};
+  if (settings_.torque_source != TorqueSource::kDem)
+    drilling.push_back("dem_torque_nm");
+  std::vector<std::string> thermal = {"time_s", "depth_mm"};
+  for (std::size_t e : settings_.measurement_elements)
+    thermal.push_back(fmt::format("tmp_e{}_c", e + 1));
+  std::vector<std::string> elements = {"time_s"};
+  for (std::size_t e = 0; e < rod_.element_count(); ++e)
+    elements.push_back(fmt::format("e{}_c", e + 1));
+  std::vector<std::string> energy = {"time_s",        "source_j",       "soil_exchange_j",
+                                     "environment_j", "walls_j",        "tool_stored_j",
+                                     "soil_stored_j", "balance_error_j"};
+  const auto open = [&](std::optional<CsvTable>& table, const char* name,
+                        std::vector<std::string> columns, std::size_t k) {
+    if (keep)
+      table.emplace(dir / name, std::move(columns), (*keep)[k]);
+    else
+      table.emplace(dir / name, std::move(columns));
+  };
+  open(drilling_csv_, "drilling.csv", std::move(drilling), 0);
+  open(thermal_csv_, "tool_thermal.csv", std::move(thermal), 1);
+  open(elements_csv_, "tool_elements.csv", std::move(elements), 2);
+  open(energy_csv_, "energy.csv", std::move(energy), 3);
+}
+
+std::string DrillingRun::state_text() const {
+  // nlohmann::json writes doubles in their shortest exact form, so the
+  // restored state is bit for bit the saved one.
+  nlohmann::json j;
+  j["start_time"] = start_time_;
+  j["initial_heat_j"] = {initial_soil_heat_j_, initial_wall_heat_j_, initial_tool_heat_j_};
+  j["steps_since_rod"] = steps_since_rod_;
+  j["run_steps_since_rod"] = run_steps_since_rod_;
+  j["sums"] = {dem_torque_sum_, axial_force_sum_};
+  j["rod_time"] = rod_time_;
+  j["buried"] = std::vector<bool>(buried_.get(), buried_.get() + rod_.element_count());
+  j["state"] = {state_.time_s,        state_.depth_m, state_.torque_nm,     state_.dem_torque_nm,
+                state_.axial_force_n, state_.power_w, state_.soil_surface_m};
+  j["next_output"] = {next_output_s_, next_elements_s_, rows_written_time_};
+  const std::span<const double> t = rod_.temperatures_k();
+  j["rod_temperatures_k"] = std::vector<double>(t.begin(), t.end());
+  const ToolRodLedger& ledger = rod_.ledger();
+  j["rod_ledger_j"] = {ledger.source_j, ledger.soil_j, ledger.environment_j};
+  j["table_rows"] = {
+      drilling_csv_ ? drilling_csv_->rows() : 0, thermal_csv_ ? thermal_csv_->rows() : 0,
+      elements_csv_ ? elements_csv_->rows() : 0, energy_csv_ ? energy_csv_->rows() : 0};
+  return j.dump();
+}
+
+void DrillingRun::restore_state(const std::string& text, const std::filesystem::path& output_dir) {
+  const nlohmann::json j = nlohmann::json::parse(text);
+  start_time_ = j.at("start_time");
+  initial_soil_heat_j_ = j.at("initial_heat_j")[0];
+  initial_wall_heat_j_ = j.at("initial_heat_j")[1];
+  initial_tool_heat_j_ = j.at("initial_heat_j")[2];
+  steps_since_rod_ = j.at("steps_since_rod");
+  run_steps_since_rod_ = j.at("run_steps_since_rod");
+  dem_torque_sum_ = j.at("sums")[0];
+  axial_force_sum_ = j.at("sums")[1];
+  rod_time_ = j.at("rod_time");
+  const std::vector<bool> buried = j.at("buried");
+  if (buried.size() != rod_.element_count())
+    throw std::invalid_argument("drilling run state: the rod's element count differs");
+  std::copy(buried.begin(), buried.end(), buried_.get());
+  const nlohmann::json& s = j.at("state");
+  state_ = {s[0], s[1], s[2], s[3], s[4], s[5], s[6]};
+  next_output_s_ = j.at("next_output")[0];
+  next_elements_s_ = j.at("next_output")[1];
+  rows_written_time_ = j.at("next_output")[2];
+  const std::vector<double> temperatures = j.at("rod_temperatures_k");
+  rod_.restore(temperatures,
+               {j.at("rod_ledger_j")[0], j.at("rod_ledger_j")[1], j.at("rod_ledger_j")[2]});
+  if (!output_dir.empty()) {
+    const TableRows rows = j.at("table_rows");
+    open_tables(output_dir, &rows);
+  }
 }
 
 ToolPose DrillingRun::pose_at(double t_s) const {

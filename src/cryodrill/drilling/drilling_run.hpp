@@ -25,6 +25,7 @@
 // the particles its negative; Simulation::tool_heat_j is their sum).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <memory>
@@ -115,6 +116,18 @@ class DrillingRun {
   const ToolRod& rod() const { return rod_; }
   const DrillingSettings& settings() const { return settings_; }
   const DrillingState& state() const { return state_; }
+  // The simulation, for restoring a checkpoint's snapshot into it.
+  Simulation& mutable_simulation() { return simulation_; }
+
+  // Resuming from a checkpoint. state_text(): the run's own evolving state
+  // beyond the simulation's (the rod, the sums of the heat interval under
+  // way, the output schedule, the rows of each table) as text.
+  // restore_state(): takes it back into a run built from the same scenario
+  // (after the simulation's snapshot is restored) and reopens the tables in
+  // `output_dir` keeping the rows they had (none when it is empty).
+  std::string state_text() const;
+  void restore_state(const std::string& text, const std::filesystem::path& output_dir);
+
   // Buried flag per element, of the last heat update.
   std::span<const bool> buried() const { return {buried_.get(), rod_.element_count()}; }
   // The heat budget at the last heat update.
@@ -124,6 +137,10 @@ class DrillingRun {
   void step_rod();
   double soil_surface_height() const;
   double mean_prescribed_torque(double from_s, double to_s) const;
+  // Rows of drilling.csv, tool_thermal.csv, tool_elements.csv, energy.csv.
+  using TableRows = std::array<std::size_t, 4>;
+  // Creates the tables in `dir`, or with `keep`, reopens them keeping those rows.
+  void open_tables(const std::filesystem::path& dir, const TableRows* keep);
   // Writes the rows that are due (all of them when `force`).
   void write_rows(bool force);
 

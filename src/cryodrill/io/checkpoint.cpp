@@ -1,4 +1,5 @@
-// Checkpoint file format, version 1.
+// Checkpoint file format, version 2 (version 1: the same without the driver
+// state at the end of the payload).
 //
 // Every number is little-endian (the host's order: see the static_assert
 // below); "vector<T>" is a u64 element count followed by the raw elements; a
@@ -32,6 +33,8 @@
 //                  vector<Vec3> tangential, normal, vector<f64> conductance,
 //                  vector<i32> element, vector<f64> element_temperature_k,
 //                  element_heat_w, Vec3 force, Vec3 torque, f64 heat_j
+//   driver state (version 2)
+//                  u64 length, then that many bytes (CheckpointHeader::driver_state)
 //   trailer
 //     u64      checksum: FNV-1a 64 of every byte before it
 //     u64      file_length (again)
@@ -352,6 +355,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
+  out.put<std::uint64_t>(header.driver_state.size());
+  out.put_bytes(header.driver_state);
 
   // Length (in the header and the trailer) and checksum.
   std::string& bytes = out.bytes();
@@ -399,9 +404,9 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
 
   // Version and settings.
   const auto version = load<std::uint32_t>(bytes, kVersionOffset);
-  if (version != kCheckpointVersion)
-    throw CheckpointError(fmt::format("{}: version {}, this build reads version {}", file, version,
-                                      kCheckpointVersion));
+  if (version != 1 && version != kCheckpointVersion)
+    throw CheckpointError(fmt::format("{}: version {}, this build reads versions 1 to {}", file,
+                                      version, kCheckpointVersion));
   const auto settings = load<std::uint64_t>(bytes, kSettingsHashOffset);
   if (expected_settings_hash != 0 && settings != expected_settings_hash)
     throw CheckpointError(fmt::format(
@@ -435,6 +440,14 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
     in.damaged(fmt::format("tool flag {} is neither 0 nor 1", has_tool));
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
+  std::string_view driver_state;
+  if (version >= 2) {
+    const auto length = in.get<std::uint64_t>("the driver state length");
+    if (length > in.remaining())
+      in.damaged(
+          fmt::format("driver state of {} bytes, more than the {} left", length, in.remaining()));
+    driver_state = in.get_bytes(length, "the driver state");
+  }
   if (in.remaining() != 0)
     in.damaged(fmt::format("{} bytes after the payload", in.remaining()));
 
@@ -442,6 +455,7 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
     header->version = version;
     header->settings_hash = settings;
     header->label = std::string(label);
+    header->driver_state = std::string(driver_state);
   }
   return snapshot;
 }

@@ -20,7 +20,9 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+// Version 2 added the driver's state after the snapshot; version 1 files (a
+// prepared sample) are read as having none.
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;
@@ -28,15 +30,18 @@ struct CheckpointHeader {
   // e.g. the materials, walls and time step; see settings_hash()).
   std::uint64_t settings_hash = 0;
   std::string label;  // free text: what wrote it ("prepare", "run"), for humans
+  // The state of whatever drives the simulation (a drilling run, the run's
+  // schedules), as its own text; empty when there is none.
+  std::string driver_state;
 };
 
-// Writes `snapshot` with `header` to `path` atomically.
+// Writes `snapshot` with `header` (its driver_state too) to `path` atomically.
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const SimulationSnapshot& snapshot);
 
-// Reads a checkpoint. Throws CheckpointError for a missing, truncated or edited
-// file (checksum), a wrong version, or, when `expected_settings_hash` is not
-// zero, a settings hash that differs.
+// Reads a checkpoint (version 1 or 2). Throws CheckpointError for a missing,
+// truncated or edited file (checksum), another version, or, when
+// `expected_settings_hash` is not zero, a settings hash that differs.
 SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
                                    std::uint64_t expected_settings_hash = 0,
                                    CheckpointHeader* header = nullptr);

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "cryodrill/io/atomic_file.hpp"
+
 namespace cryodrill {
 
 CsvTable::CsvTable(std::filesystem::path path, std::vector<std::string> columns)
@@ -30,6 +32,33 @@ CsvTable::CsvTable(std::filesystem::path path, std::vector<std::string> columns)
   if (!out_) {
     throw std::runtime_error(fmt::format("{}: write failed", path_.string()));
   }
+}
+
+CsvTable::CsvTable(std::filesystem::path path, std::vector<std::string> columns,
+                   std::size_t keep_rows)
+    : path_(std::move(path)), columns_(std::move(columns)) {
+  std::ifstream in(path_, std::ios::binary);
+  if (!in)
+    throw std::runtime_error(fmt::format("{}: cannot open the table to resume", path_.string()));
+  std::string header;
+  std::getline(in, header);
+  if (header != fmt::format("{}", fmt::join(columns_, ",")))
+    throw std::runtime_error(
+        fmt::format("{}: its header is not this run's ({})", path_.string(), header));
+  std::string kept = header + "\n";
+  std::string line;
+  for (std::size_t row = 0; row < keep_rows; ++row) {
+    if (!std::getline(in, line))
+      throw std::runtime_error(
+          fmt::format("{}: {} rows, the checkpoint expects {}", path_.string(), row, keep_rows));
+    kept += line + "\n";
+  }
+  in.close();
+  write_file_atomically(path_, kept);
+  out_.open(path_, std::ios::binary | std::ios::app);
+  if (!out_)
+    throw std::runtime_error(fmt::format("{}: cannot open for writing", path_.string()));
+  rows_ = keep_rows;
 }
 
 void CsvTable::add_row(const std::vector<double>& values) {

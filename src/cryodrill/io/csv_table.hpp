@@ -21,6 +21,12 @@ class CsvTable {
   // be non-empty and free of commas, quotes and line breaks.
   CsvTable(std::filesystem::path path, std::vector<std::string> columns);
 
+  // Resuming a run: opens the table `path` already holds, keeps its header
+  // and first `keep_rows` rows (the rows written up to a checkpoint), drops
+  // the rest and appends after them. Throws std::runtime_error when the file
+  // is missing, its header differs from `columns` or it has fewer rows.
+  CsvTable(std::filesystem::path path, std::vector<std::string> columns, std::size_t keep_rows);
+
   // Appends one row; `values` must have one entry per column.
   void add_row(const std::vector<double>& values);
 

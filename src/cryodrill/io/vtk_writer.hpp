@@ -37,16 +37,18 @@ void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Ve
 // numbers (the particles, the tool) are shown together.
 class PvdSeries {
  public:
-  explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
-  // `file` is written relative to the .pvd's directory.
-  void add(double time_s, const std::string& file, int part = 0);
-
- private:
   struct Entry {
     double time_s;
     std::string file;
     int part;
   };
+
+  explicit PvdSeries(std::filesystem::path path) : path_(std::move(path)) {}
+  // `file` is written relative to the .pvd's directory.
+  void add(double time_s, const std::string& file, int part = 0);
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
   std::filesystem::path path_;
   std::vector<Entry> entries_;
 };

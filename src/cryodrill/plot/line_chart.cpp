@@ -40,9 +40,17 @@ std::string legend_text(const LineSeries& s) {
   return has_data(s) ? s.name : s.name + " (no data)";
 }
 
-// Solid for the first 10 series, then dashed, then dotted (the colours repeat).
-std::vector<double> dash_for(std::size_t index, double scale) {
-  switch ((index / 10) % 3) {
+// The place whose colour (and kLine dash) series `index` takes.
+std::size_t style_index(const LineSeries& s, std::size_t index) {
+  return s.color_index.value_or(index);
+}
+
+// kLine: solid for the first 10 series, then dashed, then dotted (the colours
+// repeat); kDashed: always dashed; kMarkers: no line.
+std::vector<double> dash_for(const LineSeries& s, std::size_t index, double scale) {
+  if (s.marks == SeriesMarks::kDashed)
+    return {10.0 * scale, 5.0 * scale};
+  switch ((style_index(s, index) / 10) % 3) {
     case 1:
       return {10.0 * scale, 5.0 * scale};
     case 2:
@@ -59,6 +67,10 @@ AxisSpec chart_axis(const LineChart& chart, bool along_x) {
     return make_axis(*fixed, true, label);
   const std::optional<AxisRange> extent = data_extent(chart.series, along_x);
   return make_axis(extent.value_or(AxisRange{0.0, 1.0}), false, label);
+}
+
+double marker_radius(const FigureStyle& style) {
+  return 2.0 * style.line_width;
 }
 
 void check_series(const LineChart& chart) {
@@ -83,9 +95,21 @@ double legend_width(Canvas& canvas, const FigureStyle& style, const LineChart& c
 // Draws one series as runs of finite points, clipped to the plot area.
 void draw_series(Canvas& canvas, const FigureStyle& style, const PlotFrame& frame,
                  const LineSeries& s, std::size_t index) {
-  canvas.set_color(series_color(index));
+  canvas.set_color(series_color(style_index(s, index)));
   canvas.set_line_width(style.line_width);
-  canvas.set_dash(dash_for(index, style.scale));
+
+  // Markers: a filled circle at each finite point.
+  if (s.marks == SeriesMarks::kMarkers) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!(std::isfinite(s.x[i]) && std::isfinite(s.y[i])))
+        continue;
+      canvas.circle(frame.pixel_x(s.x[i]), frame.pixel_y(s.y[i]), marker_radius(style));
+      canvas.fill();
+    }
+    return;
+  }
+
+  canvas.set_dash(dash_for(s, index, style.scale));
   std::size_t i = 0;
   while (i < s.x.size()) {
     // Skip to the next finite point, then follow the run it starts.
@@ -120,13 +144,18 @@ void draw_legend(Canvas& canvas, const FigureStyle& style, const LineChart& char
     const LineSeries& s = chart.series[index];
     if (s.name.empty())
       continue;
-    canvas.set_color(series_color(index));
-    canvas.set_line_width(style.line_width);
-    canvas.set_dash(dash_for(index, style.scale));
-    canvas.move_to(left, y);
-    canvas.line_to(left + swatch, y);
-    canvas.stroke();
-    canvas.set_dash({});
+    canvas.set_color(series_color(style_index(s, index)));
+    if (s.marks == SeriesMarks::kMarkers) {
+      canvas.circle(left + 0.5 * swatch, y, marker_radius(style));
+      canvas.fill();
+    } else {
+      canvas.set_line_width(style.line_width);
+      canvas.set_dash(dash_for(s, index, style.scale));
+      canvas.move_to(left, y);
+      canvas.line_to(left + swatch, y);
+      canvas.stroke();
+      canvas.set_dash({});
+    }
     canvas.set_color({0.1, 0.1, 0.1});
     canvas.text(legend_text(s), left + swatch + style.padding, y, HAlign::kLeft, VAlign::kMiddle);
     y += row;

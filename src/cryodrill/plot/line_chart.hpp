@@ -3,7 +3,9 @@
 // temperatures, torque and power, sample temperatures).
 //
 // Non-finite points are gaps: a series is drawn as runs of finite points, a
-// run of one point as a dot. An empty series still gets its legend entry,
+// run of one point as a dot. A series may instead be drawn dashed or as a
+// marker at each point (measurements beside a simulation), and may take the
+// colour of another series. An empty series still gets its legend entry,
 // marked "(no data)". Without fixed ranges the axes cover the finite data of
 // every series, widened to nice ticks.
 #pragma once
@@ -18,11 +20,20 @@
 
 namespace cryodrill::plot {
 
+// How a series is drawn: a line (solid for the first 10 series of a chart,
+// then dashed, then dotted), always dashed, or a filled circle at each finite
+// point with no line between them.
+enum class SeriesMarks { kLine, kDashed, kMarkers };
+
 // One series; x and y must have the same length.
 struct LineSeries {
   std::string name;
   std::vector<double> x;
   std::vector<double> y;
+  SeriesMarks marks = SeriesMarks::kLine;
+  // Its colour is series_color(*color_index), its kLine dash that of the
+  // series at that place; both by its own place in the chart when absent.
+  std::optional<std::size_t> color_index = std::nullopt;
 };
 
 struct LineChart {

@@ -490,12 +490,15 @@ SimulationSettings read_simulation(const Origins& origins, const toml::table& ta
 }
 
 OutputSettings read_output(const Origins& origins, const toml::table& table) {
-  const TableReader reader(origins, table, "output", {"timeseries_every_s", "snapshot_every_s"});
+  const TableReader reader(origins, table, "output",
+                           {"timeseries_every_s", "snapshot_every_s", "checkpoint_every_wall_s"});
   OutputSettings output;
   output.timeseries_every_s =
       reader.number("timeseries_every_s", output.timeseries_every_s, kPositive);
   output.snapshot_every_s =
       reader.number("snapshot_every_s", output.snapshot_every_s, kNonNegative);
+  output.checkpoint_every_wall_s =
+      reader.number("checkpoint_every_wall_s", output.checkpoint_every_wall_s, kNonNegative);
   return output;
 }
 
@@ -1848,6 +1851,7 @@ std::string resolved_toml(const Scenario& scenario) {
   out += "\n[output]\n";
   line("timeseries_every_s", format_number(scenario.output.timeseries_every_s));
   line("snapshot_every_s", format_number(scenario.output.snapshot_every_s));
+  line("checkpoint_every_wall_s", format_number(scenario.output.checkpoint_every_wall_s));
 
   for (const MaterialSettings& material : scenario.materials) {
     out += "\n[[material]]\n";

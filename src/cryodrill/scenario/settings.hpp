@@ -38,6 +38,9 @@ struct SimulationSettings {
 struct OutputSettings {
   double timeseries_every_s = 0.01;  // rows of timeseries.csv
   double snapshot_every_s = 0.0;     // VTU snapshots; 0: only the final state
+  // RUN_DIR/checkpoint.ckpt every this many seconds of wall-clock time (and
+  // at a clean stop); 0: only at a clean stop.
+  double checkpoint_every_wall_s = 600.0;
 };
 
 struct MaterialSettings {

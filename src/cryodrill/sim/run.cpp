@@ -13,6 +13,7 @@
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/io/atomic_file.hpp"
+#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/io/vtk_writer.hpp"
@@ -55,7 +56,9 @@ std::vector<double> timeseries_row(const Simulation& sim, double time_s) {
 // Event times k x interval, taken at the first step on or after each.
 class Schedule {
  public:
-  explicit Schedule(double interval_s) : interval_(interval_s) {}
+  explicit Schedule(double interval_s, std::uint64_t count = 0)
+      : interval_(interval_s), count_(count) {}
+  std::uint64_t count() const { return count_; }
   bool due(double time_s) const { return interval_ > 0.0 && time_s >= next_time() * (1.0 - 1e-12); }
   void advance() { ++count_; }
   double next_time() const { return static_cast<double>(count_) * interval_; }
@@ -85,10 +88,48 @@ double celsius(double kelvin) {
 // and the peaks for summary.json.
 class DrillingRecord {
  public:
-  DrillingRecord(const DrillingRun& run, const ToolSettings& tool, const std::filesystem::path& dir)
+  // Resuming, `saved` is what state() gave at the checkpoint.
+  DrillingRecord(const DrillingRun& run, const ToolSettings& tool, const std::filesystem::path& dir,
+                 const json* saved)
       : region_(sample_region(tool, *run.simulation().tool())),
-        soil_csv_(dir / "soil.csv", soil_columns()),
-        tmp_peaks_(run.settings().measurement_elements.size()) {}
+        tmp_peaks_(run.settings().measurement_elements.size()) {
+    if (saved == nullptr) {
+      soil_csv_.emplace(dir / "soil.csv", soil_columns());
+      return;
+    }
+    const json& s = *saved;
+    soil_csv_.emplace(dir / "soil.csv", soil_columns(), s.at("soil_rows").get<std::size_t>());
+    const auto peak = [](const json& p) { return Peak{number(p[0]), p[1]}; };
+    for (std::size_t k = 0; k < tmp_peaks_.size(); ++k)
+      tmp_peaks_[k] = peak(s.at("tmp_peaks")[k]);
+    sample_mean_peak_ = peak(s.at("sample_mean_peak"));
+    sample_max_peak_ = peak(s.at("sample_max_peak"));
+    soil_max_peak_ = peak(s.at("soil_max_peak"));
+    const json& last = s.at("last");
+    last_ = {last[0], number(last[1]), number(last[2]), number(last[3])};
+    torque_sum_ = s.at("torque")[0];
+    torque_max_ = number(s.at("torque")[1]);
+    rows_ = s.at("rows");
+  }
+
+  // For a checkpoint: doubles round trip exactly through nlohmann::json,
+  // which has no infinity (a peak not yet seen is stored as null).
+  json state() const {
+    const auto peak = [](const Peak& p) { return json{value(p.value), p.time_s}; };
+    json tmps = json::array();
+    for (const Peak& p : tmp_peaks_)
+      tmps.push_back(peak(p));
+    return {{"soil_rows", soil_csv_->rows()},
+            {"tmp_peaks", tmps},
+            {"sample_mean_peak", peak(sample_mean_peak_)},
+            {"sample_max_peak", peak(sample_max_peak_)},
+            {"soil_max_peak", peak(soil_max_peak_)},
+            {"last",
+             {last_.sample_particles, value(last_.sample_mean_k), value(last_.sample_max_k),
+              value(last_.soil_max_k)}},
+            {"torque", {torque_sum_, value(torque_max_)}},
+            {"rows", rows_}};
+  }
 
   // At every heat update: the TMP peaks.
   void heat_update(const DrillingRun& run) {
@@ -112,9 +153,9 @@ class DrillingRecord {
     torque_max_ = std::max(torque_max_, run.state().torque_nm);
     const double sample_mean = last_.sample_particles > 0 ? celsius(last_.sample_mean_k) : NAN;
     const double sample_max = last_.sample_particles > 0 ? celsius(last_.sample_max_k) : NAN;
-    soil_csv_.add_row({t, 1e3 * run.state().depth_m, sample_mean, sample_max,
-                       celsius(last_.soil_max_k), static_cast<double>(sim.particles().size()),
-                       static_cast<double>(last_.sample_particles)});
+    soil_csv_->add_row({t, 1e3 * run.state().depth_m, sample_mean, sample_max,
+                        celsius(last_.soil_max_k), static_cast<double>(sim.particles().size()),
+                        static_cast<double>(last_.sample_particles)});
   }
 
   json summary(const DrillingRun& run) const {
@@ -163,8 +204,13 @@ class DrillingRecord {
   }
 
  private:
+  static json value(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+  static double number(const json& j) {
+    return j.is_null() ? -std::numeric_limits<double>::infinity() : j.get<double>();
+  }
+
   SampleRegion region_;
-  CsvTable soil_csv_;
+  std::optional<CsvTable> soil_csv_;
   SoilState last_;
   std::vector<Peak> tmp_peaks_;
   Peak sample_mean_peak_, sample_max_peak_, soil_max_peak_;
@@ -175,27 +221,83 @@ class DrillingRecord {
 
 }  // namespace
 
-RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
+namespace {
+
+// A particle whose state is not finite, or faster than any drilling flow
+// (kRunawaySpeed), means the step is too long for the contacts: stop before
+// a checkpoint keeps it.
+constexpr double kRunawaySpeed = 50.0;  // m/s; a drilling flow stays below ~5 m/s
+
+void check_state(const Simulation& sim, double time_s) {
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const Vec3& v = p.velocity[i];
+    const bool finite = std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z) &&
+                        std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+                        std::isfinite(p.temperature[i]);
+    const double speed = finite ? norm(v) : 0.0;
+    if (!finite || speed > kRunawaySpeed)
+      throw std::runtime_error(fmt::format(
+          "the run became unstable at t = {:.6g} s: particle {} at ({:.4g}, {:.4g}, {:.4g}) m {} "
+          "(speed {:.3g} m/s, temperature {:.4g} K). The time step is too long for the "
+          "contacts: lower simulation.rayleigh_fraction (or time_step_s), or the time scale. "
+          "The last checkpoint (if any) is kept.",
+          time_s, p.id[i], x.x, x.y, x.z, finite ? "moves too fast" : "is not finite", speed,
+          p.temperature[i]));
+  }
+}
+
+// The settings a run's checkpoint belongs to: its resolved scenario, less the
+// comment naming the file it came from (resuming reads the resolved copy).
+std::uint64_t run_settings_hash(const Scenario& scenario) {
+  Scenario unnamed = scenario;
+  unnamed.source.clear();
+  return settings_hash(resolved_toml(unnamed));
+}
+
+// Everything the loop of run_directory() keeps besides the simulation and
+// the drilling run, for a checkpoint.
+struct LoopState {
+  std::uint64_t rows = 0, snapshots = 0, progress = 0;  // Schedule counts
+  int snapshot_index = 0;
+  double last_row_time = -1.0;
+  std::uint64_t first_step = 0;  // the simulation's step count at the run's start
+  std::size_t timeseries_rows = 0;
+};
+
+RunReport run_directory(const Scenario& scenario, const RunOptions& options,
+                        const std::optional<SimulationSnapshot>& resumed,
+                        const std::string& resumed_state) {
   const std::filesystem::path& dir = options.output_dir;
   std::filesystem::create_directories(dir / "snapshots");
-  write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
+  if (!resumed)
+    write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
+  const std::uint64_t hash = run_settings_hash(scenario);
+  const nlohmann::json saved = resumed ? nlohmann::json::parse(resumed_state) : nlohmann::json();
 
-  // A drilling run (it owns its simulation) or a bed on its own.
+  // A drilling run (it owns its simulation) or a bed on its own; resumed,
+  // built the same way and then given the checkpoint's state.
   std::optional<DrillingRun> drilling;
   std::optional<Simulation> bed;
   if (scenario.tool)
-    drilling.emplace(build_drilling_run(scenario, dir));
+    drilling.emplace(build_drilling_run(scenario, resumed ? std::filesystem::path() : dir));
   else
     bed.emplace(build_simulation(scenario));
-  const Simulation& sim = drilling ? drilling->simulation() : *bed;
+  Simulation& sim = drilling ? drilling->mutable_simulation() : *bed;
+  if (resumed) {
+    sim.restore(*resumed);
+    if (drilling)
+      drilling->restore_state(saved.at("drilling").get<std::string>(), dir);
+  }
   std::optional<DrillingRecord> record;
   if (drilling)
-    record.emplace(*drilling, *scenario.tool, dir);
+    record.emplace(*drilling, *scenario.tool, dir, resumed ? &saved.at("record") : nullptr);
 
   // Physical run time (0 at the start; the simulation's x S under time
   // scaling) and where the run ends.
   const double scale = scenario.simulation.time_scale;
-  const double start_time = sim.time();
+  const double start_time = drilling ? sim.time() - drilling->time() : 0.0;
   const auto now = [&] { return scale * (sim.time() - start_time); };
   double end_s = scenario.simulation.duration_s;
   if (drilling) {
@@ -215,27 +317,71 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
     }
   };
 
-  CsvTable timeseries(dir / "timeseries.csv", timeseries_columns());
+  LoopState loop;
+  loop.first_step = sim.step_count();
+  if (resumed) {
+    const nlohmann::json& l = saved.at("loop");
+    loop.rows = l.at("rows");
+    loop.snapshots = l.at("snapshots");
+    loop.progress = l.at("progress");
+    loop.snapshot_index = l.at("snapshot_index");
+    loop.last_row_time = l.at("last_row_time");
+    loop.first_step = l.at("first_step");
+    loop.timeseries_rows = l.at("timeseries_rows");
+  }
+  std::optional<CsvTable> timeseries;
+  if (resumed)
+    timeseries.emplace(dir / "timeseries.csv", timeseries_columns(), loop.timeseries_rows);
+  else
+    timeseries.emplace(dir / "timeseries.csv", timeseries_columns());
   PvdSeries series(dir / "particles.pvd");
-  int snapshot_index = 0;
+  if (resumed)
+    for (const nlohmann::json& e : saved.at("pvd"))
+      series.add(e.at(0), e.at(1), e.at(2));
   const auto snapshot = [&] {
-    const std::string particles = fmt::format("snapshots/particles_{:05d}.vtu", snapshot_index);
+    const std::string particles =
+        fmt::format("snapshots/particles_{:05d}.vtu", loop.snapshot_index);
     write_particles_vtu(dir / particles, sim.particles());
     series.add(now(), particles, 0);
     if (const ToolBody* tool = sim.tool()) {
-      const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", snapshot_index);
+      const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", loop.snapshot_index);
       write_tool_vtu(dir / name, *tool);
       series.add(now(), name, 1);
     }
-    ++snapshot_index;
+    ++loop.snapshot_index;
   };
 
-  Schedule rows(scenario.output.timeseries_every_s);
-  Schedule snapshots(scenario.output.snapshot_every_s);
-  Schedule progress_lines(std::max(end_s / 20.0, sim.time_step()));
-  const std::uint64_t start_steps = sim.step_count();
+  Schedule rows(scenario.output.timeseries_every_s, loop.rows);
+  Schedule snapshots(scenario.output.snapshot_every_s, loop.snapshots);
+  Schedule progress_lines(std::max(end_s / 20.0, scale * sim.time_step()), loop.progress);
+
+  // A checkpoint of the state between two steps.
+  const std::filesystem::path checkpoint = dir / "checkpoint.ckpt";
+  const auto write_run_checkpoint = [&] {
+    check_state(sim, now());
+    nlohmann::json state;
+    state["loop"] = {{"rows", rows.count()},
+                     {"snapshots", snapshots.count()},
+                     {"progress", progress_lines.count()},
+                     {"snapshot_index", loop.snapshot_index},
+                     {"last_row_time", loop.last_row_time},
+                     {"first_step", loop.first_step},
+                     {"timeseries_rows", timeseries->rows()}};
+    nlohmann::json pvd = nlohmann::json::array();
+    for (const PvdSeries::Entry& e : series.entries())
+      pvd.push_back({e.time_s, e.file, e.part});
+    state["pvd"] = pvd;
+    if (drilling) {
+      state["drilling"] = drilling->state_text();
+      state["record"] = record->state();
+    }
+    write_checkpoint(checkpoint, {kCheckpointVersion, hash, "run", state.dump()}, sim.snapshot());
+  };
+
+  const std::uint64_t session_first_step = sim.step_count();
   const double start_wall = omp_get_wtime();
   double last_progress_wall = start_wall;
+  double last_checkpoint_wall = start_wall;
   if (options.progress) {
     const std::string drilled =
         drilling ? fmt::format(" (drilling {:.1f} mm)",
@@ -243,18 +389,26 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
                                    std::min(end_s / scale, drilling->feed_end_s()))
                  : "";
     const std::string scaled = scale != 1.0 ? fmt::format(", time scale S = {}", scale) : "";
+    const std::string from = resumed ? fmt::format(", resumed at {:.6g} s", now()) : "";
     *options.progress << fmt::format(
-        "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}, {} threads\n",
+        "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} threads\n",
         sim.particles().size(), sim.time_step(), std::ceil(end_s / scale / sim.time_step()), end_s,
-        drilled, scaled, omp_get_max_threads());
+        drilled, scaled, from, omp_get_max_threads());
   }
   const auto report_progress = [&] {
     const double wall = omp_get_wtime();
     const double elapsed = wall - start_wall;
     const double fraction = end_s > 0.0 ? std::min(now() / end_s, 1.0) : 1.0;
-    const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+    const double start_fraction =
+        end_s > 0.0
+            ? std::min(scale * (session_first_step - loop.first_step) * sim.time_step() / end_s,
+                       1.0)
+            : 0.0;
+    const double done_here = fraction - start_fraction;
+    const double eta = done_here > 0.0 ? elapsed * (1.0 - fraction) / done_here : 0.0;
     const double rate =
-        elapsed > 0.0 ? (sim.step_count() - start_steps) * sim.particles().size() / elapsed : 0.0;
+        elapsed > 0.0 ? (sim.step_count() - session_first_step) * sim.particles().size() / elapsed
+                      : 0.0;
     const std::string depth =
         drilling ? fmt::format(", depth {:.2f} mm", 1e3 * drilling->state().depth_m) : "";
     const std::string text =
@@ -267,14 +421,15 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
     last_progress_wall = wall;
   };
 
-  double last_row_time = -1.0;
+  RunReport report;
   for (;;) {
     if (rows.due(now())) {
-      timeseries.add_row(timeseries_row(sim, now()));
+      timeseries->add_row(timeseries_row(sim, now()));
       if (record)
         record->row(*drilling);
-      last_row_time = now();
+      loop.last_row_time = now();
       rows.advance();
+      check_state(sim, now());
     }
     if (snapshots.due(now())) {
       snapshot();
@@ -290,15 +445,42 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
     }
     if (done())
       break;
+    // A clean stop (SIGINT, SIGTERM) and the periodic checkpoint.
+    if (options.should_stop && options.should_stop()) {
+      write_run_checkpoint();
+      report.stopped = true;
+      break;
+    }
+    const double every = scenario.output.checkpoint_every_wall_s;
+    if (every > 0.0 && omp_get_wtime() - last_checkpoint_wall >= every) {
+      write_run_checkpoint();
+      last_checkpoint_wall = omp_get_wtime();
+    }
     step();
   }
   const double wall = omp_get_wtime() - start_wall;
   if (options.progress && options.progress_is_terminal)
     *options.progress << "\n";
 
+  report.steps = sim.step_count() - loop.first_step;
+  report.particles = sim.particles().size();
+  report.wall_time_s = wall;
+  report.particle_steps_per_s =
+      wall > 0.0 ? (sim.step_count() - session_first_step) * report.particles / wall : 0.0;
+  report.final_state = sim.diagnostics();
+  report.end_time_s = now();
+  if (report.stopped) {
+    if (options.progress)
+      *options.progress << fmt::format(
+          "cryodrill: stopped at t = {:.6g} s; checkpoint {}; continue with `cryodrill resume "
+          "{}`\n",
+          now(), checkpoint.string(), dir.string());
+    return report;
+  }
+
   // The final state: a last row and snapshot unless one was just written.
-  if (last_row_time != now()) {
-    timeseries.add_row(timeseries_row(sim, now()));
+  if (loop.last_row_time != now()) {
+    timeseries->add_row(timeseries_row(sim, now()));
     if (record)
       record->row(*drilling);
   }
@@ -307,15 +489,8 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   snapshot();
   write_particle_csv(dir / "particles_final.csv", sim.particles(), sim.materials());
 
-  RunReport report;
-  report.steps = sim.step_count() - start_steps;
-  report.particles = sim.particles().size();
-  report.wall_time_s = wall;
-  report.particle_steps_per_s = wall > 0.0 ? report.steps * report.particles / wall : 0.0;
-  report.final_state = sim.diagnostics();
-
   // summary.json.
-  json summary;
+  nlohmann::json summary;
   summary["scenario"] = scenario.source.string();
   summary["particles"] = report.particles;
   summary["steps"] = report.steps;
@@ -324,8 +499,9 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   summary["time_scale"] = scale;
   summary["threads"] = omp_get_max_threads();
   summary["wall_time_s"] = wall;
+  summary["resumed"] = resumed.has_value();
   summary["particle_steps_per_s"] = report.particle_steps_per_s;
-  json stages;
+  nlohmann::json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim.stage_seconds()[k];
   summary["stage_wall_time_s"] = stages;
@@ -356,6 +532,24 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   if (options.progress)
     *options.progress << drawn;
   return report;
+}
+
+}  // namespace
+
+RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
+  return run_directory(scenario, options, std::nullopt, {});
+}
+
+RunReport resume_run(const RunOptions& options) {
+  const std::filesystem::path& dir = options.output_dir;
+  const Scenario scenario = load_scenario_file(dir / "scenario.resolved.toml");
+  CheckpointHeader header;
+  SimulationSnapshot snapshot =
+      read_checkpoint(dir / "checkpoint.ckpt", run_settings_hash(scenario), &header);
+  if (header.label != "run")
+    throw CheckpointError(fmt::format("{}: written by \"{}\", not by a run",
+                                      (dir / "checkpoint.ckpt").string(), header.label));
+  return run_directory(scenario, options, std::move(snapshot), header.driver_state);
 }
 
 }  // namespace cryodrill

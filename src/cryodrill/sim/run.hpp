@@ -5,6 +5,8 @@
 //   particles_final.csv     the final state, input columns plus id
 //   particles.pvd + snapshots/particles_NNNNN.vtu (and tool_NNNNN.vtu)
 //   summary.json            final and peak figures, energy balance, wall time
+//   checkpoint.ckpt         every output.checkpoint_every_wall_s and at a clean
+//                           stop; resume_run() continues from it
 // A scenario with [tool] is a drilling run (drilling/drilling_run.hpp): it
 // lasts until the drilling ends and adds drilling.csv, tool_thermal.csv,
 // tool_elements.csv, energy.csv and soil.csv. Without one, the bed runs for
@@ -13,6 +15,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 
 #include "cryodrill/scenario/settings.hpp"
@@ -26,6 +29,9 @@ struct RunOptions {
   // Progress on a terminal: one line rewritten in place about twice a
   // second; otherwise a plain line per 5 % of the run.
   bool progress_is_terminal = false;
+  // Asked between steps: true stops the run cleanly with a checkpoint
+  // (the CLI's SIGINT and SIGTERM handler).
+  std::function<bool()> should_stop;
 };
 
 struct RunReport {
@@ -34,9 +40,17 @@ struct RunReport {
   double wall_time_s = 0.0;
   double particle_steps_per_s = 0.0;
   Diagnostics final_state;
+  double end_time_s = 0.0;  // physical run time reached
+  bool stopped = false;     // by should_stop: RUN_DIR/checkpoint.ckpt holds the state
 };
 
 RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
+
+// Continues the run in options.output_dir from its checkpoint.ckpt, with its
+// scenario.resolved.toml: the same result, bit for bit, as a run that was
+// never stopped. Throws CheckpointError for a missing, damaged or foreign
+// checkpoint.
+RunReport resume_run(const RunOptions& options);
 
 // The header of timeseries.csv (units in every name).
 const std::vector<std::string>& timeseries_columns();

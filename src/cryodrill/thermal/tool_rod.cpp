@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 namespace cryodrill {
 
@@ -177,6 +178,15 @@ double ToolRod::stored_heat_change_j() const {
 
 double ToolRod::energy_balance_error_j() const {
   return stored_heat_change_j() - (ledger_.source_j + ledger_.soil_j + ledger_.environment_j);
+}
+
+void ToolRod::restore(std::span<const double> temperatures_k, const ToolRodLedger& ledger) {
+  if (temperatures_k.size() != temperature_.size())
+    throw ToolRodError("tool rod: " + std::to_string(temperatures_k.size()) +
+                       " temperatures to restore, the rod has " +
+                       std::to_string(temperature_.size()) + " elements");
+  temperature_.assign(temperatures_k.begin(), temperatures_k.end());
+  ledger_ = ledger;
 }
 
 }  // namespace cryodrill

@@ -129,6 +129,10 @@ class ToolRod {
   double exchange_area_m2() const { return exchange_area_; }
 
   const ToolRodLedger& ledger() const { return ledger_; }
+  // Resuming: the temperatures and the ledger of a rod built from the same
+  // settings and tip height (a checkpoint). Throws ToolRodError for a wrong
+  // number of temperatures.
+  void restore(std::span<const double> temperatures_k, const ToolRodLedger& ledger);
   // Heat stored since construction, sum m c (T - T_0), J.
   double stored_heat_change_j() const;
   // stored - (source + soil + environment), J: zero to round-off.
