@@ -17,6 +17,10 @@ namespace cryodrill::cli {
 void add_run_commands(CLI::App& app);
 // prepare (prepare_command.cpp).
 void add_prepare_command(CLI::App& app);
+// etc (etc_command.cpp).
+void add_etc_command(CLI::App& app);
+// calibrate (calibrate_command.cpp).
+void add_calibrate_command(CLI::App& app);
 // mesh (mesh_command.cpp).
 void add_mesh_command(CLI::App& app);
 // render (render_command.cpp).

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   cryodrill::cli::add_run_commands(app);
   cryodrill::cli::add_prepare_command(app);
+  cryodrill::cli::add_etc_command(app);
+  cryodrill::cli::add_calibrate_command(app);
   cryodrill::cli::add_mesh_command(app);
   cryodrill::cli::add_render_command(app);
   cryodrill::cli::add_sublimation_command(app);

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "cryodrill/ice/sublimation.hpp"
 #include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "cryodrill/sim/run.hpp"
@@ -24,10 +25,12 @@ namespace fs = std::filesystem;
 // The tool starts 20 mm above 20 particles resting far from its axis and
 // turns for 0.3 s (physical) without feeding into them. A light rod (c / 100)
 // so that the 0.3 N m source warms it measurably.
-std::string scenario(double time_scale) {
+std::string scenario(double time_scale, double particle_temperature_c = -150.0) {
   return fmt::format(R"(
 [simulation]
 time_scale = {}
+[ice]
+ice_wt_pct = 3.0
 [output]
 timeseries_every_s = 0.05
 [[material]]
@@ -47,7 +50,7 @@ material = "steel"
 count = 20
 diameter_m = 0.002
 material = "soil"
-temperature_c = -150.0
+temperature_c = {}
 region = {{ type = "box", min_m = [0.03, 0.03, 0.001], max_m = [0.05, 0.05, 0.004] }}
 [tool]
 material = "steel"
@@ -68,7 +71,7 @@ depth_mm = 0.0
 keep_going_s = 0.3
 torque_nm = 0.3
 )",
-                     time_scale);
+                     time_scale, particle_temperature_c);
 }
 
 struct Result {
@@ -76,9 +79,10 @@ struct Result {
   NumericCsv thermal;
 };
 
-Result run(double time_scale) {
+Result run(double time_scale, double particle_temperature_c = -150.0) {
   const fs::path dir = test::scratch_dir(fmt::format("time_scale_{}", time_scale));
-  const Scenario s = load_scenario_string(scenario(time_scale), "case.toml", dir);
+  const Scenario s =
+      load_scenario_string(scenario(time_scale, particle_temperature_c), "case.toml", dir);
   run_scenario(s, {dir / "run"});
   return {nlohmann::json::parse(test::read_text(dir / "run" / "summary.json")),
           read_numeric_csv(dir / "run" / "tool_thermal.csv")};
@@ -128,6 +132,31 @@ TEST(TimeScale, ToolHeatHistoryIsTheSameInPhysicalTime) {
   // The rows of the scaled run fall on the physical output times.
   for (std::size_t k = 1; k + 1 < t_fast.size(); ++k)
     EXPECT_NEAR(t_fast[k], 0.05 * k, 0.02) << "row " << k;
+}
+
+// The particles sit apart from the tool at one temperature (the floor is
+// adiabatic and they touch only each other), so each loses ice at the
+// constant rate J(T) a_eff V for the whole run: the soil's loss in
+// summary.json is that sum, and the same in physical time for S = 10.
+TEST(TimeScale, IceLossFollowsTheParticlesHistoryInPhysicalTime) {
+  const double temperature_c = -80.0;  // warm enough to lose ice measurably in 0.3 s
+  const Result slow = run(1.0, temperature_c);
+  const Result fast = run(10.0, temperature_c);
+  const SublimationSettings model;  // the defaults, as in the scenario
+  const double rate = sublimation_rate_kg_m3_s(temperature_c + 273.15, model);
+  const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(0.001, 3);
+  for (const Result* r : {&slow, &fast}) {
+    const nlohmann::json& soil = r->summary.at("ice").at("soil");
+    const double t = r->summary.at("drilling").at("time_s").get<double>();
+    const double expected = soil.at("particles_with_ice").get<double>() * rate * volume * t;
+    ASSERT_EQ(soil.at("particles_with_ice").get<int>(), 20);
+    // The loss (about 2e-6 of the ice) is the difference of two ice masses:
+    // every heat update's subtraction rounds at 1e-16 of the ice, 1e-10 of
+    // the loss, over a few hundred updates.
+    EXPECT_NEAR(soil.at("lost_kg").get<double>(), expected, 1e-7 * expected);
+    EXPECT_GT(soil.at("lost_pct").get<double>(), 0.0);
+    EXPECT_LT(soil.at("lost_pct").get<double>(), 100.0);
+  }
 }
 
 }  // namespace

@@ -74,8 +74,14 @@ void append_vec3(Buffer& out, const Vec3& v) {
 
 }  // namespace
 
-void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles) {
+void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles,
+                         const std::vector<VtuPointField>& extra) {
   const std::size_t n = particles.size();
+  for (const VtuPointField& field : extra)
+    if (field.values.size() != n)
+      throw std::invalid_argument("write_particles_vtu: point field " + field.name + " has " +
+                                  std::to_string(field.values.size()) + " values for " +
+                                  std::to_string(n) + " particles");
   Buffer out;
 
   // Header: one piece with a vertex cell per particle.
@@ -103,6 +109,10 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleStore&
   data_array(out, "Int32", "id", 1, n, [&](std::size_t i, Buffer& b) {
     fmt::format_to(std::back_inserter(b), "{}", static_cast<std::int32_t>(particles.id[i]));
   });
+  for (const VtuPointField& field : extra)
+    data_array(out, "Float64", xml_attribute(field.name), 1, n, [&](std::size_t i, Buffer& b) {
+      fmt::format_to(std::back_inserter(b), "{}", field.values[i]);
+    });
   fmt::format_to(std::back_inserter(out), "      </PointData>\n");
 
   // Geometry: the particle centres.

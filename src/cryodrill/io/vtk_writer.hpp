@@ -15,10 +15,18 @@ namespace cryodrill {
 
 struct ParticleStore;
 
+// One value per point (a particle's zone, its ice left), in store order.
+struct VtuPointField {
+  std::string name;
+  std::vector<double> values;
+};
+
 // Writes particles as VTK_VERTEX cells with point data: temperature_c, radius_m,
-// velocity_m_s (3 components), material (int), id (int). Binary-free ASCII
-// encoding keeps the file readable and the writer simple.
-void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles);
+// velocity_m_s (3 components), material (int), id (int), then `extra` (each
+// one value per particle). Binary-free ASCII encoding keeps the file readable
+// and the writer simple.
+void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles,
+                         const std::vector<VtuPointField>& extra = {});
 
 // One value per cell of a surface (a temperature per triangle, say).
 struct VtuCellField {

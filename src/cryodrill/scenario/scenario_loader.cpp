@@ -1205,6 +1205,29 @@ void read_drilling(const Origins& origins, const toml::table& table,
   }
 }
 
+// [ice]: every key optional.
+IceSettings read_ice(const Origins& origins, const toml::table& table) {
+  const TableReader reader(origins, table, "ice",
+                           {"ice_wt_pct", "coefficient", "exposed_area_per_volume_m2_m3",
+                            "ice_density_kg_m3", "grain_density_kg_m3", "verdict_threshold_pct"});
+  IceSettings ice;
+  ice.ice_wt_pct = reader.number("ice_wt_pct", ice.ice_wt_pct, {0.0, true, 100.0, false});
+  SublimationSettings& m = ice.model;
+  m.coefficient = reader.number("coefficient", m.coefficient, {0.0, false, 1.0, true});
+  m.exposed_area_per_volume_m2_m3 =
+      reader.number("exposed_area_per_volume_m2_m3", m.exposed_area_per_volume_m2_m3, kNonNegative);
+  m.ice_density_kg_m3 = reader.number("ice_density_kg_m3", m.ice_density_kg_m3, kPositive);
+  m.grain_density_kg_m3 = reader.number("grain_density_kg_m3", m.grain_density_kg_m3, kPositive);
+  ice.verdict_threshold_pct =
+      reader.number("verdict_threshold_pct", ice.verdict_threshold_pct, {0.0, false, 100.0, true});
+  try {
+    validate(m);
+  } catch (const std::invalid_argument& error) {
+    fail(reader.where(), "ice", error.what());
+  }
+  return ice;
+}
+
 // [tool] and [drilling], which come together.
 ToolSettings read_tool(const Origins& origins, const toml::table& table,
                        const toml::table* drilling, const std::filesystem::path& base_dir,
@@ -1358,7 +1381,7 @@ Scenario read_scenario(const Origins& origins, const toml::table& root,
   static const toml::table kEmptyTable;
   const TableReader reader(origins, root, "",
                            {"simulation", "output", "material", "interaction", "wall", "particles",
-                            "sample", "tool", "drilling"},
+                            "sample", "tool", "drilling", "ice"},
                            "at the top level");
   Scenario scenario;
 
@@ -1411,6 +1434,9 @@ Scenario read_scenario(const Origins& origins, const toml::table& root,
     scenario.walls.push_back(read_wall(origins, *walls[i], path, scenario.materials));
     wall_places.push_back({origins.where(*walls[i]->get("material")), path + ".material"});
   }
+
+  const toml::table* ice = reader.subtable("ice");
+  scenario.ice = read_ice(origins, ice ? *ice : kEmptyTable);
 
   // [tool] and [drilling]: a drilling run, which lasts as long as the drilling.
   if (const toml::table* tool = reader.subtable("tool")) {
@@ -1897,6 +1923,15 @@ std::string resolved_toml(const Scenario& scenario) {
     if (wall.temperature_k)
       line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
   }
+
+  const IceSettings& ice = scenario.ice;
+  out += "\n[ice]\n";
+  line("ice_wt_pct", format_number(ice.ice_wt_pct));
+  line("coefficient", format_number(ice.model.coefficient));
+  line("exposed_area_per_volume_m2_m3", format_number(ice.model.exposed_area_per_volume_m2_m3));
+  line("ice_density_kg_m3", format_number(ice.model.ice_density_kg_m3));
+  line("grain_density_kg_m3", format_number(ice.model.grain_density_kg_m3));
+  line("verdict_threshold_pct", format_number(ice.verdict_threshold_pct));
 
   if (scenario.tool)
     out += resolved_tool_toml(*scenario.tool);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cryodrill/drilling/drilling_settings.hpp"
+#include "cryodrill/ice/sublimation.hpp"
 #include "cryodrill/math/vec3.hpp"
 #include "cryodrill/mesh/auger.hpp"
 
@@ -184,6 +185,15 @@ struct ToolSettings {
   double stop_at_s = 0.0;            // run time to stop at; 0: the end of the drilling
 };
 
+// [ice]: the ice the soil particles carry and the sublimation model that
+// takes it (docs/ice.md). A prepared sample brings each particle's content;
+// ice_wt_pct is for particles from [particles].
+struct IceSettings {
+  double ice_wt_pct = 0.0;  // % of a particle's mass
+  SublimationSettings model;
+  double verdict_threshold_pct = 0.1;  // summary.json's verdict: loss of the ice, %
+};
+
 struct Scenario {
   SimulationSettings simulation;
   OutputSettings output;
@@ -193,7 +203,8 @@ struct Scenario {
   ParticleSourceSettings particles;  // empty when `sample` is given
   std::optional<SampleSettings> sample;
   std::optional<ToolSettings> tool;  // a drilling run; none: the bed alone for duration_s
-  std::filesystem::path source;      // the scenario file ("<built-in>" for strings)
+  IceSettings ice;
+  std::filesystem::path source;  // the scenario file ("<built-in>" for strings)
 };
 
 }  // namespace cryodrill

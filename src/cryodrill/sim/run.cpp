@@ -12,12 +12,14 @@
 #include <ostream>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/ice/ice_inventory.hpp"
 #include "cryodrill/io/atomic_file.hpp"
 #include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/io/vtk_writer.hpp"
 #include "cryodrill/plot/run_figures.hpp"
+#include "cryodrill/sample/sample_particles.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "cryodrill/sim/build.hpp"
 
@@ -32,8 +34,10 @@ const std::vector<std::string>& timeseries_columns() {
 
 const std::vector<std::string>& soil_columns() {
   static const std::vector<std::string> columns = {
-      "time_s",     "depth_mm",         "sample_mean_c",   "sample_max_c",
-      "soil_max_c", "active_particles", "sample_particles"};
+      "time_s",           "depth_mm",           "sample_mean_c",
+      "sample_max_c",     "soil_max_c",         "active_particles",
+      "sample_particles", "sample_ice_lost_kg", "sample_ice_lost_pct",
+      "soil_ice_lost_kg", "soil_ice_lost_pct"};
   return columns;
 }
 
@@ -139,9 +143,12 @@ class DrillingRecord {
   }
 
   // A row of soil.csv (and the sample peaks).
-  void row(const DrillingRun& run) {
+  void row(const DrillingRun& run, const IceInventory& ice) {
     const Simulation& sim = run.simulation();
     last_ = soil_state(sim.particles(), *sim.tool(), region_);
+    const std::vector<bool> in_sample = in_sample_region(sim.particles(), *sim.tool(), region_);
+    const IceInventory::Totals sample_ice = ice.totals(sim.particles(), &in_sample);
+    const IceInventory::Totals soil_ice = ice.totals(sim.particles());
     const double t = run.physical_time();
     if (last_.sample_particles > 0) {
       sample_mean_peak_.add(last_.sample_mean_k, t);
@@ -155,7 +162,13 @@ class DrillingRecord {
     const double sample_max = last_.sample_particles > 0 ? celsius(last_.sample_max_k) : NAN;
     soil_csv_->add_row({t, 1e3 * run.state().depth_m, sample_mean, sample_max,
                         celsius(last_.soil_max_k), static_cast<double>(sim.particles().size()),
-                        static_cast<double>(last_.sample_particles)});
+                        static_cast<double>(last_.sample_particles), sample_ice.lost_kg,
+                        sample_ice.lost_pct, soil_ice.lost_kg, soil_ice.lost_pct});
+  }
+
+  // Which particles are in the sample now (store order).
+  std::vector<bool> sample_mask(const DrillingRun& run) const {
+    return in_sample_region(run.simulation().particles(), *run.simulation().tool(), region_);
   }
 
   json summary(const DrillingRun& run) const {
@@ -248,6 +261,63 @@ void check_state(const Simulation& sim, double time_s) {
   }
 }
 
+// Each particle's ice content (wt%) and zone by id: from the prepared
+// sample's side file, or [ice] ice_wt_pct and zone 0 for particles from
+// [particles].
+struct ParticleLabels {
+  std::vector<double> ice_wt_pct;
+  std::vector<double> zone;
+};
+ParticleLabels particle_labels(const Scenario& scenario, std::size_t count) {
+  ParticleLabels labels{std::vector<double>(count, scenario.ice.ice_wt_pct),
+                        std::vector<double>(count, 0.0)};
+  if (!scenario.sample || scenario.sample->from.empty())
+    return labels;
+  const SampleParticleData data =
+      read_sample_particles(sample_particles_path(scenario.sample->from));
+  for (std::size_t row = 0; row < data.size(); ++row) {
+    if (data.id[row] >= count)
+      throw std::runtime_error(fmt::format("{}: particle id {} beyond the sample's {} particles",
+                                           sample_particles_path(scenario.sample->from).string(),
+                                           data.id[row], count));
+    labels.ice_wt_pct[data.id[row]] = data.ice_wt_pct[row];
+    labels.zone[data.id[row]] = data.zone[row];
+  }
+  return labels;
+}
+
+// summary.json's "ice": the loss of the whole soil, and for a drilling run
+// the verdict (issue 7): the loss of the sample and of its worst particle
+// against the scenario's threshold.
+nlohmann::json ice_summary(const IceInventory& ice, const ParticleStore& particles,
+                           const std::vector<bool>* sample, double threshold_pct) {
+  const auto totals = [](const IceInventory::Totals& t) {
+    return nlohmann::json{{"particles_with_ice", t.particles},
+                          {"initial_kg", t.initial_kg},
+                          {"lost_kg", t.lost_kg},
+                          {"lost_pct", t.lost_pct},
+                          {"max_particle_loss_pct", t.max_particle_loss_pct}};
+  };
+  nlohmann::json j;
+  j["soil"] = totals(ice.totals(particles));
+  j["threshold_pct"] = threshold_pct;
+  if (sample == nullptr)
+    return j;
+  const IceInventory::Totals s = ice.totals(particles, sample);
+  j["sample"] = totals(s);
+  const bool survives = s.max_particle_loss_pct <= threshold_pct && s.lost_pct <= threshold_pct;
+  j["survives"] = s.particles == 0 ? nlohmann::json(nullptr) : nlohmann::json(survives);
+  j["verdict"] =
+      s.particles == 0
+          ? std::string("no ice in the sample to judge")
+          : fmt::format(
+                "{}: the sample lost {:.3g} % of its ice and its worst particle {:.3g} %, "
+                "against a threshold of {:.3g} %",
+                survives ? "the ice survives" : "ice is lost beyond the threshold", s.lost_pct,
+                s.max_particle_loss_pct, threshold_pct);
+  return j;
+}
+
 // The settings a run's checkpoint belongs to: its resolved scenario, less the
 // comment naming the file it came from (resuming reads the resolved copy).
 std::uint64_t run_settings_hash(const Scenario& scenario) {
@@ -294,6 +364,12 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   if (drilling)
     record.emplace(*drilling, *scenario.tool, dir, resumed ? &saved.at("record") : nullptr);
 
+  // The ice every particle carries, lost along its temperature at each heat update.
+  const ParticleLabels labels = particle_labels(scenario, sim.particles().size());
+  IceInventory ice(sim.particles(), labels.ice_wt_pct, scenario.ice.model);
+  if (resumed)
+    ice.restore(saved.at("ice").get<std::vector<double>>());
+
   // Physical run time (0 at the start; the simulation's x S under time
   // scaling) and where the run ends.
   const double scale = scenario.simulation.time_scale;
@@ -307,6 +383,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   }
   // A drilling run ends at a heat update, where rod and soil agree.
   const auto done = [&] { return now() >= end_s && (!drilling || drilling->at_heat_update()); };
+  int steps_since_heat = sim.steps_since_heat();
   const auto step = [&] {
     if (drilling) {
       drilling->step();
@@ -314,6 +391,11 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
         record->heat_update(*drilling);
     } else {
       bed->step();
+    }
+    ++steps_since_heat;
+    if (sim.steps_since_heat() == 0) {  // over the interval just ended, in physical time
+      ice.update(sim.particles(), scale * steps_since_heat * sim.time_step());
+      steps_since_heat = 0;
     }
   };
 
@@ -341,7 +423,14 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   const auto snapshot = [&] {
     const std::string particles =
         fmt::format("snapshots/particles_{:05d}.vtu", loop.snapshot_index);
-    write_particles_vtu(dir / particles, sim.particles());
+    const ParticleStore& p = sim.particles();
+    VtuPointField zone{"zone", std::vector<double>(p.size())};
+    VtuPointField ice_left{"ice_fraction_left", std::vector<double>(p.size())};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      zone.values[i] = labels.zone[p.id[i]];
+      ice_left.values[i] = ice.fraction_left(p.id[i]);
+    }
+    write_particles_vtu(dir / particles, p, {zone, ice_left});
     series.add(now(), particles, 0);
     if (const ToolBody* tool = sim.tool()) {
       const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", loop.snapshot_index);
@@ -375,6 +464,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
       state["drilling"] = drilling->state_text();
       state["record"] = record->state();
     }
+    state["ice"] = ice.remaining_by_id();
     write_checkpoint(checkpoint, {kCheckpointVersion, hash, "run", state.dump()}, sim.snapshot());
   };
 
@@ -426,7 +516,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
     if (rows.due(now())) {
       timeseries->add_row(timeseries_row(sim, now()));
       if (record)
-        record->row(*drilling);
+        record->row(*drilling, ice);
       loop.last_row_time = now();
       rows.advance();
       check_state(sim, now());
@@ -482,7 +572,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   if (loop.last_row_time != now()) {
     timeseries->add_row(timeseries_row(sim, now()));
     if (record)
-      record->row(*drilling);
+      record->row(*drilling, ice);
   }
   if (drilling)
     drilling->write_final_rows();
@@ -509,8 +599,13 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
                       {"max_temperature_c", celsius(report.final_state.max_temperature_k)},
                       {"kinetic_energy_j", report.final_state.kinetic_energy_j},
                       {"contacts", report.final_state.contacts}};
-  if (drilling)
+  std::vector<bool> sample;
+  if (drilling) {
     summary["drilling"] = record->summary(*drilling);
+    sample = record->sample_mask(*drilling);
+  }
+  summary["ice"] = ice_summary(ice, sim.particles(), drilling ? &sample : nullptr,
+                               scenario.ice.verdict_threshold_pct);
   write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
 
   // The figures (docs/figures.md); a figure that fails does not fail the run.

@@ -1,0 +1,75 @@
+// cryodrill etc: the effective thermal conductivity of a scenario's packing,
+// by a virtual steady-plates or transient hot-wire test (docs/etc.md).
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "cryodrill/etc/virtual_etc.hpp"
+
+namespace cryodrill::cli {
+
+namespace {
+
+struct EtcArguments {
+  std::string scenario;
+  std::string method = "steady";
+  std::string json;
+  double line_power_w_m = 1.0;
+  double source_radius_m = 0.0;
+  int slabs = 5;
+  int threads = 0;
+  std::vector<std::string> overrides;
+};
+
+void etc_command(const EtcArguments& args) {
+  const Scenario scenario = load_scenario_or_demo(args.scenario, args.overrides);
+  set_threads(args.threads, scenario);
+  EtcOptions options;
+  options.method = etc_method_from_string(args.method);
+  options.steady.slabs = args.slabs;
+  options.hotwire.line_power_w_m = args.line_power_w_m;
+  options.hotwire.source_radius_m = args.source_radius_m;
+  const Simulation sim = etc_simulation(scenario);
+  const EtcResult result = measure_etc(sim, options);
+  std::cout << args.scenario << ":\n" << etc_summary(result);
+  if (!args.json.empty()) {
+    write_etc_json(args.json, result);
+    std::cout << fmt::format("  written: {}\n", args.json);
+  }
+}
+
+}  // namespace
+
+void add_etc_command(CLI::App& app) {
+  auto args = std::make_shared<EtcArguments>();
+  CLI::App* etc = app.add_subcommand(
+      "etc", "Measure the effective thermal conductivity of a scenario's packing");
+  etc->add_option("scenario", args->scenario,
+                  "Scenario TOML file: its particles (or prepared sample) and walls; for steady, "
+                  "two parallel plane walls with temperature_c are the plates")
+      ->required()
+      ->check(CLI::ExistingFile);
+  etc->add_option("--method", args->method,
+                  "steady (plates, direct solve) or hotwire (line source)")
+      ->check(CLI::IsMember({"steady", "hotwire"}))
+      ->capture_default_str();
+  etc->add_option("--json", args->json, "Write the result as JSON to this file");
+  etc->add_option("--line-power", args->line_power_w_m, "hotwire: power per unit length, W/m")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  etc->add_option("--source-radius", args->source_radius_m,
+                  "hotwire: particles with centres within this distance of the axis are heated, "
+                  "m (default: one mean diameter)")
+      ->check(CLI::PositiveNumber);
+  etc->add_option("--slabs", args->slabs, "steady: interior slabs for the uncertainty")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  etc->add_option("--threads", args->threads, "OpenMP threads (default: scenario, then OpenMP's)")
+      ->check(CLI::PositiveNumber);
+  etc->add_option("--set", args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
+  etc->callback([args] { etc_command(*args); });
+}
+
+}  // namespace cryodrill::cli

@@ -1,0 +1,88 @@
+// Transient hot-wire virtual ETC test: on a simple cubic lattice (isotropic
+// by symmetry, ETC 2 k a / s in every direction) it agrees with the steady
+// test, and it is linear in the particle conductivity.
+#include "cryodrill/etc/hotwire_etc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cryodrill/etc/steady_etc.hpp"
+#include "etc/cubic_lattice.hpp"
+#include "support/fixtures.hpp"
+
+namespace cryodrill {
+namespace {
+
+using test::cubic_lattice;
+using test::CubicLatticeSpec;
+using test::near_relative;
+
+// A wide, flat lattice: 41 x 41 columns (lateral radius 20.5 s), 3 layers,
+// near-ideal plates, the source on the middle column (radius 0.6 s).
+CubicLatticeSpec wide_lattice() {
+  CubicLatticeSpec spec;
+  spec.nx = 41;
+  spec.ny = 41;
+  spec.nz = 3;
+  return spec;
+}
+
+HotWireOptions middle_column(const test::CubicLattice& lattice) {
+  HotWireOptions options;
+  options.source_radius_m = 0.6 * lattice.spacing_m;
+  return options;
+}
+
+TEST(HotWireEtc, AgreesWithSteadyOnTheSamePacking) {
+  const test::CubicLattice lattice = cubic_lattice(wide_lattice());
+  const Simulation sim = lattice.simulation();
+  const EtcResult steady = steady_etc(sim);
+  const EtcResult hot = hotwire_etc(sim, middle_column(lattice));
+  // The lattice is isotropic (cubic symmetry), so the radial and the axial
+  // ETC are the same 2 k a / s, and near-ideal plates make the steady value
+  // that too. 1 %: the fit's residual bias (higher near-field terms beyond
+  // C / t, the side walls' images, BDF2's time error) was 0.03 to 0.3 % over
+  // windows and bed widths tried; the reported uncertainty must
+  // cover the gap within two of itself.
+  EXPECT_TRUE(near_relative(hot.etc_w_mk, steady.etc_w_mk, 0.01));
+  EXPECT_LE(std::abs(hot.etc_w_mk - steady.etc_w_mk), 2.0 * hot.etc_uncertainty_w_mk);
+  EXPECT_EQ(hot.source_particles, 3u);  // the middle column
+  EXPECT_GT(hot.fit_r2, 0.999);         // the rise is straight in ln t over the window
+  EXPECT_DOUBLE_EQ(hot.solid_fraction, steady.solid_fraction);  // same box, same spheres
+  EXPECT_DOUBLE_EQ(hot.coordination_number, steady.coordination_number);
+}
+
+TEST(HotWireEtc, LinearInParticleConductivity) {
+  // Every conductance scales with the particle k (no plate enters the hot
+  // wire): the rise curve scales in time and amplitude, and the fit with it.
+  CubicLatticeSpec spec = wide_lattice();
+  spec.nx = 31;
+  spec.ny = 31;
+  spec.nz = 1;
+  const test::CubicLattice base = cubic_lattice(spec);
+  const double k1 = hotwire_etc(base.simulation(), middle_column(base)).etc_w_mk;
+  spec.particle_conductivity *= 2.5;
+  const test::CubicLattice scaled = cubic_lattice(spec);
+  const double k2 = hotwire_etc(scaled.simulation(), middle_column(scaled)).etc_w_mk;
+  EXPECT_TRUE(near_relative(k2, 2.5 * k1, 1e-9));
+}
+
+TEST(HotWireEtc, NarrowBedIsAnError) {
+  CubicLatticeSpec spec;
+  spec.nx = 5;
+  spec.ny = 5;
+  spec.nz = 2;
+  const test::CubicLattice lattice = cubic_lattice(spec);
+  try {
+    hotwire_etc(lattice.simulation(), middle_column(lattice));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too narrow for a hot-wire test"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cryodrill
