@@ -1,6 +1,7 @@
 #include "cryodrill/drilling/drilling_run.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -248,7 +249,9 @@ void DrillingRun::step_rod() {
   // The rod over the same interval with the soil's heat of that interval, then
   // its temperatures for the next heat update.
   ToolBody& tool = *simulation_.mutable_tool();
+  const double rod_start = omp_get_wtime();
   rod_.step(dt_heat, power * run_share, tool.element_heat_w, buried(), tip);
+  rod_seconds_ += omp_get_wtime() - rod_start;
   const std::span<const double> temperatures = rod_.temperatures_k();
   std::copy(temperatures.begin(), temperatures.end(), tool.element_temperature_k.begin());
 
@@ -265,8 +268,11 @@ void DrillingRun::step_rod() {
   dem_torque_sum_ = 0.0;
   axial_force_sum_ = 0.0;
   rod_time_ = now;
-  if (physical_time() >= next_output_s_ || physical_time() >= next_elements_s_)
+  if (physical_time() >= next_output_s_ || physical_time() >= next_elements_s_) {
+    const double output_start = omp_get_wtime();
     write_rows(false);
+    output_seconds_ += omp_get_wtime() - output_start;
+  }
 }
 
 double highest_particle_top(const ParticleStore& particles, double axis_x_m, double axis_y_m,

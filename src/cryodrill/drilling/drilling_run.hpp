@@ -132,6 +132,9 @@ class DrillingRun {
   std::span<const bool> buried() const { return {buried_.get(), rod_.element_count()}; }
   // The heat budget at the last heat update.
   DrillingEnergy energy() const;
+  // Wall-clock seconds spent stepping the rod and writing the CSV rows.
+  double rod_seconds() const { return rod_seconds_; }
+  double output_seconds() const { return output_seconds_; }
 
  private:
   void step_rod();
@@ -168,6 +171,8 @@ class DrillingRun {
   double next_output_s_ = 0.0;
   double next_elements_s_ = 0.0;
   double rows_written_time_ = -1.0;  // run time of the last rows
+  double rod_seconds_ = 0.0;
+  double output_seconds_ = 0.0;
 };
 
 }  // namespace cryodrill

@@ -69,8 +69,8 @@ void write_tool_vtu(const std::filesystem::path& path, const ToolBody& tool) {
   points.reserve(mesh.vertices.size());
   for (const Vec3& v : mesh.vertices)
     points.push_back(frame.origin + frame.direction_to_world(v));
-  VtuCellField temperature{"temperature_c", {}};
-  VtuCellField element{"element", {}};
+  VtuField temperature{"temperature_c", {}};
+  VtuField element{"element", {}};
   temperature.values.reserve(mesh.triangles.size());
   element.values.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) {

@@ -72,25 +72,49 @@ void append_vec3(Buffer& out, const Vec3& v) {
   fmt::format_to(std::back_inserter(out), "{} {} {}", v.x, v.y, v.z);
 }
 
-}  // namespace
+// Throws std::invalid_argument unless every field has `count` values.
+void require_one_per(const std::vector<VtuField>& fields, std::size_t count, const char* writer,
+                     const char* what) {
+  for (const VtuField& field : fields)
+    if (field.values.size() != count)
+      throw std::invalid_argument(fmt::format("{}: field {} has {} values for {} {}", writer,
+                                              field.name, field.values.size(), count, what));
+}
 
-void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles,
-                         const std::vector<VtuPointField>& extra) {
-  const std::size_t n = particles.size();
-  for (const VtuPointField& field : extra)
-    if (field.values.size() != n)
-      throw std::invalid_argument("write_particles_vtu: point field " + field.name + " has " +
-                                  std::to_string(field.values.size()) + " values for " +
-                                  std::to_string(n) + " particles");
-  Buffer out;
-
-  // Header: one piece with a vertex cell per particle.
+// The file's opening up to the piece of `points` and `cells`, and its end.
+void begin_piece(Buffer& out, std::size_t points, std::size_t cells) {
   fmt::format_to(std::back_inserter(out),
                  "<?xml version=\"1.0\"?>\n"
                  "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
                  "  <UnstructuredGrid>\n"
                  "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
-                 n, n);
+                 points, cells);
+}
+void end_piece(Buffer& out) {
+  fmt::format_to(std::back_inserter(out),
+                 "      </Cells>\n"
+                 "    </Piece>\n"
+                 "  </UnstructuredGrid>\n"
+                 "</VTKFile>\n");
+}
+
+void scalar_fields(Buffer& out, const std::vector<VtuField>& fields, std::size_t count) {
+  for (const VtuField& field : fields)
+    data_array(out, "Float64", xml_attribute(field.name), 1, count, [&](std::size_t i, Buffer& b) {
+      fmt::format_to(std::back_inserter(b), "{}", field.values[i]);
+    });
+}
+
+}  // namespace
+
+void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles,
+                         const std::vector<VtuField>& extra) {
+  const std::size_t n = particles.size();
+  require_one_per(extra, n, "write_particles_vtu", "particles");
+  Buffer out;
+
+  // Header: one piece with a vertex cell per particle.
+  begin_piece(out, n, n);
 
   // Per particle data; temperatures converted from K to degrees C.
   fmt::format_to(std::back_inserter(out),
@@ -109,10 +133,7 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleStore&
   data_array(out, "Int32", "id", 1, n, [&](std::size_t i, Buffer& b) {
     fmt::format_to(std::back_inserter(b), "{}", static_cast<std::int32_t>(particles.id[i]));
   });
-  for (const VtuPointField& field : extra)
-    data_array(out, "Float64", xml_attribute(field.name), 1, n, [&](std::size_t i, Buffer& b) {
-      fmt::format_to(std::back_inserter(b), "{}", field.values[i]);
-    });
+  scalar_fields(out, extra, n);
   fmt::format_to(std::back_inserter(out), "      </PointData>\n");
 
   // Geometry: the particle centres.
@@ -128,39 +149,23 @@ void write_particles_vtu(const std::filesystem::path& path, const ParticleStore&
   data_array(out, "Int64", "offsets", 1, n,
              [](std::size_t i, Buffer& b) { fmt::format_to(std::back_inserter(b), "{}", i + 1); });
   data_array(out, "UInt8", "types", 1, n, [](std::size_t, Buffer& b) { b.push_back('1'); });
-  fmt::format_to(std::back_inserter(out),
-                 "      </Cells>\n"
-                 "    </Piece>\n"
-                 "  </UnstructuredGrid>\n"
-                 "</VTKFile>\n");
+  end_piece(out);
 
   write_file_atomically(path, std::string_view(out.data(), out.size()));
 }
 
 void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Vec3>& points,
                          const std::vector<std::array<std::uint32_t, 3>>& triangles,
-                         const std::vector<VtuCellField>& cell_fields) {
+                         const std::vector<VtuField>& cell_fields) {
   const std::size_t cells = triangles.size();
-  for (const VtuCellField& field : cell_fields)
-    if (field.values.size() != cells)
-      throw std::invalid_argument("write_triangles_vtu: cell field " + field.name + " has " +
-                                  std::to_string(field.values.size()) + " values for " +
-                                  std::to_string(cells) + " triangles");
+  require_one_per(cell_fields, cells, "write_triangles_vtu", "triangles");
   Buffer out;
-  fmt::format_to(std::back_inserter(out),
-                 "<?xml version=\"1.0\"?>\n"
-                 "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                 "  <UnstructuredGrid>\n"
-                 "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
-                 points.size(), cells);
+  begin_piece(out, points.size(), cells);
   fmt::format_to(std::back_inserter(out), "      <CellData{}>\n",
                  cell_fields.empty()
                      ? ""
                      : fmt::format(" Scalars=\"{}\"", xml_attribute(cell_fields.front().name)));
-  for (const VtuCellField& field : cell_fields)
-    data_array(out, "Float64", xml_attribute(field.name), 1, cells, [&](std::size_t i, Buffer& b) {
-      fmt::format_to(std::back_inserter(b), "{}", field.values[i]);
-    });
+  scalar_fields(out, cell_fields, cells);
   fmt::format_to(std::back_inserter(out), "      </CellData>\n      <Points>\n");
   data_array(out, "Float64", "Points", 3, points.size(),
              [&](std::size_t i, Buffer& b) { append_vec3(b, points[i]); });
@@ -174,11 +179,7 @@ void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Ve
   });
   // VTK_TRIANGLE = 5.
   data_array(out, "UInt8", "types", 1, cells, [](std::size_t, Buffer& b) { b.push_back('5'); });
-  fmt::format_to(std::back_inserter(out),
-                 "      </Cells>\n"
-                 "    </Piece>\n"
-                 "  </UnstructuredGrid>\n"
-                 "</VTKFile>\n");
+  end_piece(out);
   write_file_atomically(path, std::string_view(out.data(), out.size()));
 }
 

@@ -15,8 +15,9 @@ namespace cryodrill {
 
 struct ParticleStore;
 
-// One value per point (a particle's zone, its ice left), in store order.
-struct VtuPointField {
+// One value per point (a particle's zone, its ice left, in store order) or
+// per cell (a triangle's temperature).
+struct VtuField {
   std::string name;
   std::vector<double> values;
 };
@@ -26,19 +27,13 @@ struct VtuPointField {
 // one value per particle). Binary-free ASCII encoding keeps the file readable
 // and the writer simple.
 void write_particles_vtu(const std::filesystem::path& path, const ParticleStore& particles,
-                         const std::vector<VtuPointField>& extra = {});
-
-// One value per cell of a surface (a temperature per triangle, say).
-struct VtuCellField {
-  std::string name;
-  std::vector<double> values;
-};
+                         const std::vector<VtuField>& extra = {});
 
 // Writes a triangle surface (world coordinates, m) as VTK_TRIANGLE cells with
 // the given cell data (each field one value per triangle).
 void write_triangles_vtu(const std::filesystem::path& path, const std::vector<Vec3>& points,
                          const std::vector<std::array<std::uint32_t, 3>>& triangles,
-                         const std::vector<VtuCellField>& cell_fields);
+                         const std::vector<VtuField>& cell_fields);
 
 // A growing .pvd collection: add() appends an entry and rewrites the file, so
 // it is valid after every snapshot. Files of one time with different `part`

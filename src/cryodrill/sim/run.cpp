@@ -424,8 +424,8 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
     const std::string particles =
         fmt::format("snapshots/particles_{:05d}.vtu", loop.snapshot_index);
     const ParticleStore& p = sim.particles();
-    VtuPointField zone{"zone", std::vector<double>(p.size())};
-    VtuPointField ice_left{"ice_fraction_left", std::vector<double>(p.size())};
+    VtuField zone{"zone", std::vector<double>(p.size())};
+    VtuField ice_left{"ice_fraction_left", std::vector<double>(p.size())};
     for (std::size_t i = 0; i < p.size(); ++i) {
       zone.values[i] = labels.zone[p.id[i]];
       ice_left.values[i] = ice.fraction_left(p.id[i]);
@@ -512,7 +512,9 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   };
 
   RunReport report;
+  double output_seconds = 0.0;  // rows, snapshots and checkpoints of this loop
   for (;;) {
+    const double output_start = omp_get_wtime();
     if (rows.due(now())) {
       timeseries->add_row(timeseries_row(sim, now()));
       if (record)
@@ -525,6 +527,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
       snapshot();
       snapshots.advance();
     }
+    output_seconds += omp_get_wtime() - output_start;
     if (options.progress) {
       if (options.progress_is_terminal ? omp_get_wtime() - last_progress_wall >= 0.5
                                        : progress_lines.due(now())) {
@@ -594,6 +597,11 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   nlohmann::json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim.stage_seconds()[k];
+  // The tool's contacts are inside "contacts"; the rod and the output are
+  // timed by the drivers. Clocks are not part of a checkpoint: after a
+  // resume, every figure covers the last session only.
+  stages["tool_rod"] = drilling ? drilling->rod_seconds() : 0.0;
+  stages["output"] = output_seconds + (drilling ? drilling->output_seconds() : 0.0);
   summary["stage_wall_time_s"] = stages;
   summary["final"] = {{"mean_temperature_c", celsius(report.final_state.mean_temperature_k)},
                       {"max_temperature_c", celsius(report.final_state.max_temperature_k)},

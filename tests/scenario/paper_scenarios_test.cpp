@@ -1,0 +1,60 @@
+// The paper's seven cases under scenarios/paper/ load (what `cryodrill check`
+// does first) and carry the paper's values: Table 2's feeds, Table 3's
+// particle properties, section 5's vacuum changes.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cryodrill/scenario/scenario_loader.hpp"
+#include "support/cli.hpp"
+
+namespace cryodrill {
+namespace {
+
+struct PaperCase {
+  const char* file;
+  bool vacuum;
+  double ice_wt_pct;
+  double conductivity_w_mk;  // calibrated particle k (Table 3, sec. 5.1)
+  double heat_capacity_j_kgk;
+  double feed_mm_min;  // Table 2
+};
+
+constexpr PaperCase kCases[] = {
+    {"air_0wt", false, 0.0, 2.1, 200.0, 50.0},   {"air_3wt", false, 3.0, 6.2, 257.5, 98.4},
+    {"air_4wt", false, 4.0, 8.1, 277.7, 58.3},   {"air_5wt", false, 5.0, 10.0, 297.9, 25.0},
+    {"vacuum_3wt", true, 3.0, 4.5, 257.5, 98.4}, {"vacuum_4wt", true, 4.0, 5.6, 277.7, 58.3},
+    {"vacuum_5wt", true, 5.0, 6.9, 297.9, 25.0},
+};
+
+TEST(PaperScenarios, LoadWithThePapersValues) {
+  for (const PaperCase& c : kCases) {
+    const std::string path =
+        std::string(CRYODRILL_SOURCE_DIR "/scenarios/paper/") + c.file + ".toml";
+    SCOPED_TRACE(path);
+    const Scenario s = load_scenario_file(path);
+    ASSERT_TRUE(s.sample && s.tool);
+    EXPECT_EQ(s.sample->ice_wt_pct, c.ice_wt_pct);
+    EXPECT_EQ(s.sample->temperature_k, -196.0 + kCelsiusToKelvin);
+    EXPECT_EQ(s.materials[0].conductivity_w_mk, c.conductivity_w_mk);
+    EXPECT_EQ(s.materials[0].heat_capacity_j_kgk, c.heat_capacity_j_kgk);
+    const DrillingSettings& d = s.tool->drive;
+    EXPECT_DOUBLE_EQ(d.feed_m_s, c.feed_mm_min * 1e-3 / 60.0);
+    EXPECT_EQ(d.rotation_rpm, 120.0);
+    EXPECT_DOUBLE_EQ(d.final_depth_m, 0.1);
+    EXPECT_EQ(d.rod.environment,
+              c.vacuum ? RodEnvironment::kRadiation : RodEnvironment::kConvection);
+    if (c.vacuum)
+      EXPECT_EQ(d.rod.emissivity, 0.24);
+    else
+      EXPECT_EQ(d.rod.convection_w_m2k, 25.0);
+    EXPECT_EQ(d.measurement_elements, (std::vector<std::size_t>{1, 5, 13, 20}));
+
+    // And `cryodrill check` says ok.
+    const test::CliResult check = test::cli("check " + path);
+    EXPECT_EQ(check.status, 0) << check.output;
+  }
+}
+
+}  // namespace
+}  // namespace cryodrill
