@@ -5,11 +5,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <string>
 
 #include "cryodrill/io/numeric_csv.hpp"
+#include "cryodrill/plot/csv_columns.hpp"
 #include "support/cli.hpp"
 
 namespace cryodrill {
@@ -59,8 +61,13 @@ TEST(Demo, DrillsToTheEndAndItsOutputsAgree) {
             thermal.rows.back()[thermal.column("tmp_e2_c")]);
 
   // The other tables parse, the series holds particles and tool, the figures exist.
-  for (const char* file : {"drilling.csv", "energy.csv", "soil.csv", "timeseries.csv"})
+  for (const char* file : {"drilling.csv", "energy.csv", "timeseries.csv"})
     EXPECT_GE(read_numeric_csv(run / file).rows.size(), 2u) << file;
+  // soil.csv has "nan" for the sample's temperatures while the helix holds no soil.
+  const plot::CsvColumns soil = plot::read_csv_columns(run / "soil.csv");
+  EXPECT_GE(soil.rows(), 2u);
+  EXPECT_TRUE(std::isfinite(soil.column("sample_mean_c").back()))
+      << "at 16 mm the sampling helix holds soil";
   const std::string pvd = test::read_text(run / "particles.pvd");
   EXPECT_NE(pvd.find("part=\"0\""), std::string::npos);
   EXPECT_NE(pvd.find("part=\"1\""), std::string::npos);

@@ -9,12 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/run.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 
@@ -115,6 +118,46 @@ TEST(DrillingScenario, MeshVerbWritesTheAugerAndDamagedStlIsAnError) {
       cli(fmt::format("run {} -o {}", (dir / "stl.toml").string(), (dir / "run").string()));
   EXPECT_NE(damaged.status, 0);
   EXPECT_NE(damaged.output.find("tool.stl"), std::string::npos) << damaged.output;
+}
+
+}  // namespace
+}  // namespace cryodrill
+
+namespace cryodrill {
+namespace {
+
+// The dynamic computational domain on the reduced case (the demo, its first
+// 4 s: 6.6 mm drilled): freezing everything 15 mm below the tip, as the paper
+// does, changes the tool's and the soil's temperatures little. Once any bit
+// differs the particle paths diverge (DEM is chaotic), so the figures are
+// compared as a user would: the bit within 0.5 C, the soil's maximum (one
+// particle) within 5 C, both in a range of about 200 C.
+TEST(DrillingScenario, DynamicDomainChangesTheTemperaturesLittle) {
+  const fs::path dir = scratch_dir("drilling_scenario_domain");
+  setenv("CRYODRILL_CACHE", (dir / "cache").c_str(), 1);
+  const auto run = [&](const std::string& name, const std::string& domain) {
+    const test::CliResult r =
+        cli(fmt::format("run -o {} --threads 2 --set drilling.stop_at_s=4.0 --set "
+                        "drilling.domain_below_bit_m={}",
+                        (dir / name).string(), domain));
+    EXPECT_EQ(r.status, 0) << r.output;
+    return nlohmann::json::parse(read_text(dir / name / "summary.json"));
+  };
+  const nlohmann::json whole = run("whole", "0.0");
+  const nlohmann::json domain = run("domain", "0.015");
+  unsetenv("CRYODRILL_CACHE");
+  const auto tmp = [](const nlohmann::json& j) {
+    return j.at("drilling").at("tmp").at("tmp_e2_c").at("final_c").get<double>();
+  };
+  const auto soil_max = [](const nlohmann::json& j) {
+    return j.at("drilling").at("soil_max_c").get<double>();
+  };
+  std::printf("domain on/off: bit %.4f / %.4f C, soil max %.4f / %.4f C, wall %.1f / %.1f s\n",
+              tmp(domain), tmp(whole), soil_max(domain), soil_max(whole),
+              domain.at("wall_time_s").get<double>(), whole.at("wall_time_s").get<double>());
+  EXPECT_NEAR(tmp(domain), tmp(whole), 0.5);
+  EXPECT_NEAR(soil_max(domain), soil_max(whole), 5.0);
+  EXPECT_LT(domain.at("drilling").at("energy_balance_error_of_source").get<double>(), 1e-3);
 }
 
 }  // namespace

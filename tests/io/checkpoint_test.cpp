@@ -278,7 +278,7 @@ TEST_F(CheckpointTest, WrongMagicIsRefused) {
 TEST_F(CheckpointTest, WrongVersionIsRefused) {
   const fs::path path = write_small("small.ckpt");
   std::string bytes = read_bytes(path);
-  store<std::uint32_t>(bytes, 16, 3);
+  store<std::uint32_t>(bytes, 16, 4);
 
   // The version bytes alone: the checksum no longer matches.
   write_bytes(path, bytes);
@@ -287,7 +287,7 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 3, this build reads versions 1 to 2"));
+  EXPECT_TRUE(contains(error_for(path), "version 4, this build reads versions 1 to 3"));
 }
 
 TEST_F(CheckpointTest, DriverStateRoundTrips) {

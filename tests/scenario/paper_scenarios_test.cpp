@@ -42,6 +42,7 @@ TEST(PaperScenarios, LoadWithThePapersValues) {
     EXPECT_DOUBLE_EQ(d.feed_m_s, c.feed_mm_min * 1e-3 / 60.0);
     EXPECT_EQ(d.rotation_rpm, 120.0);
     EXPECT_DOUBLE_EQ(d.final_depth_m, 0.1);
+    EXPECT_EQ(d.domain_below_tip_m, 0.015);  // sec. 4.1
     EXPECT_EQ(d.rod.environment,
               c.vacuum ? RodEnvironment::kRadiation : RodEnvironment::kConvection);
     if (c.vacuum)

@@ -213,7 +213,10 @@ double DrillingRun::mean_prescribed_torque(double from_s, double to_s) const {
 void DrillingRun::step() {
   // The pose at the end of the step, then the step.
   const double end_time = simulation_.time() + simulation_.time_step() - start_time_;
-  simulation_.set_tool_pose(pose_at(end_time));
+  const ToolPose pose = pose_at(end_time);
+  simulation_.set_tool_pose(pose);
+  if (settings_.domain_below_tip_m > 0.0)
+    simulation_.set_active_floor(pose.tip_height_m - settings_.domain_below_tip_m);
   simulation_.step();
 
   // The drilling torque against the turning sense, and the axial force, summed

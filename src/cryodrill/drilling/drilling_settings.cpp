@@ -33,6 +33,8 @@ void validate(const DrillingSettings& s) {
           "feed_m_s", "must be finite and > 0 (>= 0 without a depth to drill)");
   require(std::isfinite(s.keep_going_s) && s.keep_going_s >= 0.0, "keep_going_s",
           "must be finite and >= 0");
+  require(std::isfinite(s.domain_below_tip_m) && s.domain_below_tip_m >= 0.0, "domain_below_tip_m",
+          "must be finite and >= 0");
   require(std::isfinite(s.axis_x_m) && std::isfinite(s.axis_y_m), "axis_x_m",
           "the axis must be finite");
 

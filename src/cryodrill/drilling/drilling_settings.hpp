@@ -42,6 +42,10 @@ struct DrillingSettings {
   // When set, the final tip height (world z) replaces final_depth_m.
   std::optional<double> final_tip_height_m;
   double keep_going_s = 0.0;  // s of turning at the final depth (dwell)
+  // The dynamic computational domain (paper sec. 4.1, DESIGN.md 1.5): only
+  // particles above the plane this far below the tip move (the rest are
+  // frozen, Simulation::set_active_floor); the plane follows the tip. 0: off.
+  double domain_below_tip_m = 0.0;
   // The axis (world x, y), m.
   double axis_x_m = 0.0;
   double axis_y_m = 0.0;

@@ -1,5 +1,5 @@
-// Checkpoint file format, version 2 (version 1: the same without the driver
-// state at the end of the payload).
+// Checkpoint file format, version 3 (version 2: without the sleeping state;
+// version 1: without the driver state either).
 //
 // Every number is little-endian (the host's order: see the static_assert
 // below); "vector<T>" is a u64 element count followed by the raw elements; a
@@ -33,8 +33,9 @@
 //                  vector<Vec3> tangential, normal, vector<f64> conductance,
 //                  vector<i32> element, vector<f64> element_temperature_k,
 //                  element_heat_w, Vec3 force, Vec3 torque, f64 heat_j
-//   driver state (version 2)
-//                  u64 length, then that many bytes (CheckpointHeader::driver_state)
+//     sleeping     (version 3) vector<u8> asleep, vector<u32> rest_steps, empty when off
+//     driver state (version 2 on) u64 length, then that many bytes
+//                  (CheckpointHeader::driver_state)
 //   trailer
 //     u64      checksum: FNV-1a 64 of every byte before it
 //     u64      file_length (again)
@@ -355,6 +356,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
+  out.put_vector(snapshot.asleep);
+  out.put_vector(snapshot.rest_steps);
   out.put<std::uint64_t>(header.driver_state.size());
   out.put_bytes(header.driver_state);
 
@@ -404,7 +407,7 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
 
   // Version and settings.
   const auto version = load<std::uint32_t>(bytes, kVersionOffset);
-  if (version != 1 && version != kCheckpointVersion)
+  if (version < 1 || version > kCheckpointVersion)
     throw CheckpointError(fmt::format("{}: version {}, this build reads versions 1 to {}", file,
                                       version, kCheckpointVersion));
   const auto settings = load<std::uint64_t>(bytes, kSettingsHashOffset);
@@ -441,6 +444,10 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
   std::string_view driver_state;
+  if (version >= 3) {
+    snapshot.asleep = in.get_vector<std::uint8_t>("asleep");
+    snapshot.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
+  }
   if (version >= 2) {
     const auto length = in.get<std::uint64_t>("the driver state length");
     if (length > in.remaining())

@@ -20,9 +20,9 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Version 2 added the driver's state after the snapshot; version 1 files (a
-// prepared sample) are read as having none.
-inline constexpr std::uint32_t kCheckpointVersion = 2;
+// Version 2 added the driver's state after the snapshot, version 3 the
+// sleeping state before it; older files are read as having none.
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;
@@ -39,7 +39,7 @@ struct CheckpointHeader {
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const SimulationSnapshot& snapshot);
 
-// Reads a checkpoint (version 1 or 2). Throws CheckpointError for a missing,
+// Reads a checkpoint (versions 1 to 3). Throws CheckpointError for a missing,
 // truncated or edited file (checksum), another version, or, when
 // `expected_settings_hash` is not zero, a settings hash that differs.
 SimulationSnapshot read_checkpoint(const std::filesystem::path& path,

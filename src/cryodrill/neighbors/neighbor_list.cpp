@@ -116,6 +116,46 @@ bool NeighborList::needs_rebuild(const ParticleStore& particles) const {
   return moved;
 }
 
+bool NeighborList::needs_rebuild(const ParticleStore& particles,
+                                 std::span<const std::uint32_t> moved_particles) const {
+  if (position_at_build_.size() != particles.size())
+    return true;
+  const std::size_t count = moved_particles.size();
+  const double limit2 = 0.25 * skin_ * skin_;
+  bool moved = false;
+#pragma omp parallel for reduction(|| : moved) schedule(static) if (count >= kParallelMinParticles)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = moved_particles[k];
+    moved = moved || norm2(particles.position[i] - position_at_build_[i]) > limit2;
+  }
+  return moved;
+}
+
+void NeighborList::select(std::span<const std::uint8_t> flagged) {
+  // Rows of flagged particles whole; rows of the others for their flagged partners.
+  const int slabs = slab_count();
+  selected_start_.assign(slabs + 1, 0);
+  selected_rows_.clear();
+  selected_pairs_ = 0;
+  for (int s = 0; s < slabs; ++s) {
+    for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k) {
+      const std::uint32_t i = slab_particles_[k];
+      std::size_t pairs = 0;
+      if (flagged[i] != 0) {
+        pairs = row_start_[i + 1] - row_start_[i];
+      } else {
+        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+          pairs += flagged[partner_[p]] != 0 ? 1 : 0;
+      }
+      if (pairs > 0) {
+        selected_rows_.push_back(i);
+        selected_pairs_ += pairs;
+      }
+    }
+    selected_start_[s + 1] = static_cast<std::uint32_t>(selected_rows_.size());
+  }
+}
+
 void NeighborList::build(const ParticleStore& particles, double skin_m,
                          const std::vector<std::uint32_t>* previous_index) {
   const std::size_t n = particles.size();
@@ -125,12 +165,16 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   std::vector<std::uint32_t> old_row_start = std::move(row_start_);
   std::vector<std::uint32_t> old_partner = std::move(partner_);
   std::vector<Vec3> old_tangential = std::move(tangential);
+  std::vector<double> old_conductance = std::move(conductance);
   row_start_.assign(n + 1, 0);
   partner_.clear();
   slab_start_.assign(1, 0);
   slab_particles_.clear();
   tangential.clear();
   conductance.clear();
+  selected_start_.assign(1, 0);
+  selected_rows_.clear();
+  selected_pairs_ = 0;
   if (n == 0)
     return;
 
@@ -230,9 +274,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
     std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
   }
 
-  // Carry the tangential history over: an old pair sat in the row of i or of
-  // j (in their old indices); from j's row its spring is seen from the other
-  // side (negated).
+  // Carry the contact state over: an old pair sat in the row of i or of j (in
+  // their old indices); from j's row its spring is seen from the other side
+  // (negated). The conductance matters only for pairs the next contact stage
+  // does not evaluate (both frozen); it overwrites all others.
   if (old_row_start.size() != n + 1)
     return;
   auto old_index = [&](std::uint32_t k) { return previous_index ? (*previous_index)[k] : k; };
@@ -249,8 +294,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
       const std::uint32_t oj = old_index(partner_[p]);
       if (std::int64_t q = find(oi, oj); q >= 0) {
         tangential[p] = old_tangential[q];
+        conductance[p] = old_conductance[q];
       } else if (std::int64_t r = find(oj, oi); r >= 0) {
         tangential[p] = -old_tangential[r];
+        conductance[p] = old_conductance[r];
       }
     }
   }
@@ -271,6 +318,9 @@ void NeighborList::restore(Snapshot snapshot) {
   conductance = std::move(snapshot.conductance);
   skin_ = snapshot.skin;
   build_count_ = snapshot.build_count;
+  selected_start_.assign(1, 0);
+  selected_rows_.clear();
+  selected_pairs_ = 0;
 }
 
 }  // namespace cryodrill

@@ -17,11 +17,16 @@
 //   grid over the box its own radius needs. Small particles never scan the
 //   large cells' crowds, and no search is O(N^2).
 // - The list is rebuilt when any particle has moved more than half the skin
-//   since the last build; contact history (tangential spring) is carried over
-//   from the old list pair by pair.
+//   since the last build; contact state (tangential spring and conductance) is
+//   carried over from the old list pair by pair.
+// - A selection (select) restricts a pass to the pairs with at least one
+//   flagged particle: the rows of flagged particles and of unflagged ones with
+//   a flagged partner, in the list's order. The dynamic domain uses it so that
+//   pairs of two frozen particles cost nothing.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cryodrill/math/vec3.hpp"
@@ -41,6 +46,8 @@ class NeighborList {
 
   // True when some particle has moved more than skin/2 since the last build.
   bool needs_rebuild(const ParticleStore& particles) const;
+  // The same over the listed particles only (those that can have moved).
+  bool needs_rebuild(const ParticleStore& particles, std::span<const std::uint32_t> moved) const;
 
   std::size_t pair_count() const { return partner_.size(); }
   int slab_count() const { return static_cast<int>(slab_start_.size()) - 1; }
@@ -51,6 +58,15 @@ class NeighborList {
   // parallel region (it uses orphaned `omp for`); outside one it runs serially.
   template <class Visit>
   void for_each_pair(Visit&& visit) const;
+
+  // Selects the pairs with flagged[i] or flagged[j] (one flag per particle).
+  // A build clears the selection; select again after it.
+  void select(std::span<const std::uint8_t> flagged);
+  std::size_t selected_pair_count() const { return selected_pairs_; }
+  // As for_each_pair, over the selected pairs only, in the same order.
+  // `flagged` must be the flags the selection was made with.
+  template <class Visit>
+  void for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit) const;
 
   // The complete list, for checkpoints: restoring a snapshot gives the same
   // pairs in the same order, so a restarted run sums in the same order.
@@ -76,6 +92,10 @@ class NeighborList {
   std::vector<Vec3> position_at_build_;
   double skin_ = 0.0;
   std::uint64_t build_count_ = 0;
+  // The selection: rows to visit, per slab (derived, not in the snapshot).
+  std::vector<std::uint32_t> selected_start_;  // slabs+1, into selected_rows_
+  std::vector<std::uint32_t> selected_rows_;   // first particles, in slab order
+  std::size_t selected_pairs_ = 0;
 };
 
 template <class Visit>
@@ -88,6 +108,24 @@ void NeighborList::for_each_pair(Visit&& visit) const {
         const std::uint32_t i = slab_particles_[k];
         for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
           visit(i, partner_[p], p);
+      }
+    }
+  }
+}
+
+template <class Visit>
+void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged,
+                                          Visit&& visit) const {
+  const int slabs = static_cast<int>(selected_start_.size()) - 1;
+  for (int parity = 0; parity < 2; ++parity) {
+#pragma omp for schedule(dynamic, 1)
+    for (int s = parity; s < slabs; s += 2) {
+      for (std::uint32_t k = selected_start_[s]; k < selected_start_[s + 1]; ++k) {
+        const std::uint32_t i = selected_rows_[k];
+        const bool row_flagged = flagged[i] != 0;
+        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+          if (row_flagged || flagged[partner_[p]] != 0)
+            visit(i, partner_[p], p);
       }
     }
   }

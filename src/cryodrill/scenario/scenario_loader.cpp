@@ -1145,7 +1145,7 @@ void read_drilling(const Origins& origins, const toml::table& table,
       origins, table, "drilling",
       {"rotation_rpm", "clockwise_seen_from_above", "feed_mm_min", "start_tip_height_m",
        "start_clearance_m", "depth_mm", "final_tip_height_m", "keep_going_s", "axis_m", "torque_nm",
-       "torque_csv", "surface_margin_m", "stop_at_s"});
+       "torque_csv", "surface_margin_m", "stop_at_s", "domain_below_bit_m"});
   DrillingSettings& d = tool.drive;
   d.rotation_rpm = reader.number("rotation_rpm", d.rotation_rpm, kNonNegative);
   d.clockwise_seen_from_above =
@@ -1173,6 +1173,7 @@ void read_drilling(const Origins& origins, const toml::table& table,
   d.axis_y_m = axis[1];
   d.surface_margin_m = reader.number("surface_margin_m", d.surface_margin_m, kNonNegative);
   tool.stop_at_s = reader.number("stop_at_s", tool.stop_at_s, kNonNegative);
+  d.domain_below_tip_m = reader.number("domain_below_bit_m", d.domain_below_tip_m, kNonNegative);
 
   // The torque of the heat source: the DEM's, a constant or a history.
   const toml::node* constant = reader.find("torque_nm");
@@ -1723,6 +1724,7 @@ std::string resolved_tool_toml(const ToolSettings& tool) {
     line("torque_csv", quote(tool.torque_csv.string()));
   line("surface_margin_m", format_number(d.surface_margin_m));
   line("stop_at_s", format_number(tool.stop_at_s));
+  line("domain_below_bit_m", format_number(d.domain_below_tip_m));
   return out;
 }
 

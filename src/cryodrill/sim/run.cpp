@@ -161,7 +161,7 @@ class DrillingRecord {
     const double sample_mean = last_.sample_particles > 0 ? celsius(last_.sample_mean_k) : NAN;
     const double sample_max = last_.sample_particles > 0 ? celsius(last_.sample_max_k) : NAN;
     soil_csv_->add_row({t, 1e3 * run.state().depth_m, sample_mean, sample_max,
-                        celsius(last_.soil_max_k), static_cast<double>(sim.particles().size()),
+                        celsius(last_.soil_max_k), static_cast<double>(sim.active_particles()),
                         static_cast<double>(last_.sample_particles), sample_ice.lost_kg,
                         sample_ice.lost_pct, soil_ice.lost_kg, soil_ice.lost_pct});
   }
@@ -430,7 +430,10 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
       zone.values[i] = labels.zone[p.id[i]];
       ice_left.values[i] = ice.fraction_left(p.id[i]);
     }
-    write_particles_vtu(dir / particles, p, {zone, ice_left});
+    VtuField active{"active", std::vector<double>(p.size())};
+    for (std::size_t i = 0; i < p.size(); ++i)
+      active.values[i] = sim.is_active(i) ? 1.0 : 0.0;
+    write_particles_vtu(dir / particles, p, {zone, ice_left, active});
     series.add(now(), particles, 0);
     if (const ToolBody* tool = sim.tool()) {
       const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", loop.snapshot_index);

@@ -11,6 +11,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "cryodrill/contact/hertz_mindlin.hpp"
 #include "cryodrill/neighbors/spatial_order.hpp"
@@ -38,6 +39,8 @@ class StageTimer {
   double start_;
 };
 
+constexpr double kNoFloor = -std::numeric_limits<double>::infinity();
+
 }  // namespace
 
 Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
@@ -47,10 +50,17 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
       walls_(std::move(walls)),
       gravity_(config.gravity_m_s2),
       fixed_thermal_every_(config.thermal_every),
-      max_thermal_interval_s_(config.max_thermal_interval_s) {
+      max_thermal_interval_s_(config.max_thermal_interval_s),
+      sleep_(config.sleep) {
   const std::size_t n = particles_.size();
   if (n == 0)
     throw std::invalid_argument("a simulation needs at least one particle");
+  if (sleep_.enabled &&
+      !(sleep_.speed_m_s > 0.0 && sleep_.acceleration_m_s2 > 0.0 && sleep_.rest_time_s > 0.0 &&
+        sleep_.wake_speed_m_s > 0.0 && sleep_.tool_margin_m >= 0.0))
+    throw std::invalid_argument(
+        "sleep: speed_m_s, acceleration_m_s2, rest_time_s and wake_speed_m_s must be > 0, "
+        "tool_margin_m >= 0");
 
   // Time step: given, or a fraction of the smallest Rayleigh time.
   double min_radius = std::numeric_limits<double>::max();
@@ -70,6 +80,18 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   conductance_sum_.assign(n, 0.0);
   wall_heat_flow_.assign(n, 0.0);
 
+  // Every particle moves until a floor is set or one falls asleep.
+  moving_.assign(n, 1);
+  frozen_.assign(n, 0);
+  active_count_ = n;
+  if (sleep_.enabled) {
+    sleep_after_steps_ =
+        static_cast<std::uint32_t>(std::max(1.0, std::ceil(sleep_.rest_time_s / time_step_)));
+    asleep_.assign(n, 0);
+    rest_steps_.assign(n, 0);
+    wake_.assign(n, 0);
+  }
+
   // Forces at t = 0, needed by the first half kick, and the first heat interval.
   rebuild_neighbors();
   compute_contacts();
@@ -80,6 +102,10 @@ void Simulation::step() {
   const double dt = time_step_;
   if (tool_)
     check_element_temperatures(*tool_);
+  {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kDomain)]);
+    apply_domain();
+  }
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kKickDrift)]);
     kick_drift(0.5 * dt, dt);
@@ -98,6 +124,10 @@ void Simulation::step() {
   }
   ++step_count_;
   time_ = static_cast<double>(step_count_) * dt;
+  if (sleep_.enabled) {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kDomain)]);
+    update_sleep();
+  }
   if (++steps_since_heat_ >= thermal_every_) {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kHeat)]);
     update_heat(steps_since_heat_ * dt);
@@ -109,41 +139,274 @@ void Simulation::run_until(double t_s) {
     step();
 }
 
-void Simulation::kick(double half_dt) {
-  const std::size_t n = particles_.size();
-  ParticleStore& p = particles_;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
+template <class Body>
+void Simulation::for_each_moving(Body&& body) {
+  if (all_moving_) {
+    const std::size_t n = particles_.size();
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
+  } else {
+    const std::size_t count = moving_index_.size();
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < count; ++k)
+      body(static_cast<std::size_t>(moving_index_[k]));
   }
 }
 
-void Simulation::kick_drift(double half_dt, double dt) {
-  const std::size_t n = particles_.size();
+void Simulation::kick(double half_dt) {
   ParticleStore& p = particles_;
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel if (active_count_ >= kParallelMinParticles)
+  for_each_moving([&](std::size_t i) {
+    p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
+  });
+}
+
+void Simulation::kick_drift(double half_dt, double dt) {
+  ParticleStore& p = particles_;
+#pragma omp parallel if (active_count_ >= kParallelMinParticles)
+  for_each_moving([&](std::size_t i) {
     p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
     p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
     p.position[i] += dt * p.velocity[i];
+  });
+}
+
+void Simulation::set_active_floor(double z_m) {
+  if (std::isnan(z_m))
+    throw std::invalid_argument("set_active_floor: the floor height is NaN");
+  active_floor_ = z_m;
+}
+
+std::size_t Simulation::asleep_particles() const {
+  std::size_t count = 0;
+  for (std::uint8_t a : asleep_)
+    count += a;
+  return count;
+}
+
+void Simulation::bring_to_rest(std::size_t i) {
+  ParticleStore& p = particles_;
+  p.velocity[i] = Vec3{};
+  p.angular_velocity[i] = Vec3{};
+  p.force[i] = Vec3{};
+  p.torque[i] = Vec3{};
+  if (tool_) {
+    for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot)
+      clear_tool_slot(slot);
+    tool_reaction_force_[i] = Vec3{};
+    tool_reaction_torque_[i] = Vec3{};
+  }
+}
+
+void Simulation::freeze(std::size_t i) {
+  bring_to_rest(i);
+  frozen_[i] = 1;
+  moving_[i] = 0;
+  if (!asleep_.empty()) {
+    asleep_[i] = 0;
+    rest_steps_[i] = 0;
+  }
+}
+
+void Simulation::sort_frozen_list() {
+  const std::vector<Vec3>& x = particles_.position;
+  std::sort(frozen_list_.begin(), frozen_list_.end(), [&x](std::uint32_t a, std::uint32_t b) {
+    return x[a].z < x[b].z || (x[a].z == x[b].z && a < b);
+  });
+}
+
+void Simulation::apply_domain() {
+  // The sleep changes of the last step's end, then nothing more to do while
+  // there is no floor and nothing is frozen (the fast path).
+  if (index_stale_)
+    refresh_moving_index();
+  const double floor = active_floor_;
+  if (floor == kNoFloor && frozen_list_.empty()) {
+    floor_applied_ = floor;
+    return;
+  }
+
+  const std::vector<Vec3>& x = particles_.position;
+  const std::size_t n = particles_.size();
+  bool changed = false;
+  if (floor > floor_applied_) {
+    // The floor rose (or was just set): every particle not yet frozen and
+    // now below it freezes.
+    for (std::size_t i = 0; i < n; ++i)
+      if (frozen_[i] == 0 && x[i].z < floor) {
+        freeze(i);
+        frozen_list_.push_back(static_cast<std::uint32_t>(i));
+        changed = true;
+      }
+    if (changed)
+      sort_frozen_list();
+  } else {
+    // The floor stayed or went down. Frozen particles do not move, so those
+    // it has passed are the highest of the list.
+    while (!frozen_list_.empty() && x[frozen_list_.back()].z >= floor) {
+      const std::uint32_t i = frozen_list_.back();
+      frozen_list_.pop_back();
+      frozen_[i] = 0;
+      moving_[i] = 1;  // a frozen particle is not asleep
+      changed = true;
+    }
+    // Moving particles that went below it freeze (sleepers do not move).
+    std::vector<std::uint32_t>& fresh = fresh_frozen_;
+    fresh.clear();
+    auto check = [&](std::size_t i) {
+      if (x[i].z < floor)
+        fresh.push_back(static_cast<std::uint32_t>(i));
+    };
+    if (all_moving_) {
+      for (std::size_t i = 0; i < n; ++i)
+        check(i);
+    } else {
+      for (std::uint32_t i : moving_index_)
+        check(i);
+    }
+    if (!fresh.empty()) {
+      for (std::uint32_t i : fresh)
+        freeze(i);
+      const std::size_t old_size = frozen_list_.size();
+      frozen_list_.insert(frozen_list_.end(), fresh.begin(), fresh.end());
+      const auto by_height = [&x](std::uint32_t a, std::uint32_t b) {
+        return x[a].z < x[b].z || (x[a].z == x[b].z && a < b);
+      };
+      std::sort(frozen_list_.begin() + old_size, frozen_list_.end(), by_height);
+      std::inplace_merge(frozen_list_.begin(), frozen_list_.begin() + old_size, frozen_list_.end(),
+                         by_height);
+      changed = true;
+    }
+  }
+  floor_applied_ = floor;
+  if (changed)
+    refresh_moving_index();
+}
+
+void Simulation::refresh_moving_index() {
+  index_stale_ = false;
+  active_count_ = 0;
+  for (std::uint8_t m : moving_)
+    active_count_ += m;
+  all_moving_ = active_count_ == particles_.size();
+  moving_index_.clear();
+  if (all_moving_)
+    return;
+  moving_index_.reserve(active_count_);
+  for (std::size_t i = 0; i < moving_.size(); ++i)
+    if (moving_[i] != 0)
+      moving_index_.push_back(static_cast<std::uint32_t>(i));
+  neighbors_.select(moving_);
+}
+
+bool Simulation::near_tool(const ToolFrame& frame, const Vec3& center, double radius,
+                           double margin) const {
+  const Vec3 c = frame.to_tool(center);
+  const double reach = tool_->bounding_radius_m() + radius + margin;
+  return c.x * c.x + c.y * c.y <= reach * reach && c.z >= tool_->min_z_m() - radius - margin &&
+         c.z <= tool_->max_z_m() + radius + margin;
+}
+
+void Simulation::update_sleep() {
+  // Per particle, at the end of the step (each writes only itself): a sleeper
+  // wakes on a request of the contact stage, near the tool or near a moving
+  // wall; a moving particle counts its steps at rest and falls asleep after
+  // sleep_after_steps_ of them.
+  const std::size_t n = particles_.size();
+  ParticleStore& p = particles_;
+  std::optional<ToolFrame> frame;
+  if (tool_)
+    frame.emplace(tool_->pose);
+  std::vector<std::size_t> moving_walls;
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    if (norm2(walls_[w].velocity) > 0.0)
+      moving_walls.push_back(w);
+  const double speed2 = sleep_.speed_m_s * sleep_.speed_m_s;
+  const double acceleration2 = sleep_.acceleration_m_s2 * sleep_.acceleration_m_s2;
+  const double margin = sleep_.tool_margin_m;
+  bool changed = false;
+#pragma omp parallel for schedule(static) reduction(|| : changed) if (n >= kParallelMinParticles)
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& x = p.position[i];
+    const double radius = p.radius[i];
+    if (asleep_[i] != 0) {
+      bool wake = wake_[i] != 0 || (frame && near_tool(*frame, x, radius, margin));
+      for (std::size_t w : moving_walls)
+        wake = wake || touch(walls_[w], x, radius + skin_).overlap > 0.0;
+      wake_[i] = 0;
+      if (wake) {
+        asleep_[i] = 0;
+        rest_steps_[i] = 0;
+        moving_[i] = 1;  // a sleeper is never below the floor
+        changed = true;
+      }
+      continue;
+    }
+    if (frozen_[i] != 0)
+      continue;
+    const bool at_rest = norm2(p.velocity[i]) < speed2 &&
+                         norm2(p.angular_velocity[i]) * radius * radius < speed2 &&
+                         norm2(p.force[i]) * p.inv_mass[i] * p.inv_mass[i] < acceleration2 &&
+                         !(frame && near_tool(*frame, x, radius, margin));
+    if (!at_rest) {
+      rest_steps_[i] = 0;
+    } else if (++rest_steps_[i] >= sleep_after_steps_) {
+      asleep_[i] = 1;
+      moving_[i] = 0;
+      bring_to_rest(i);
+      changed = true;
+    }
+  }
+  // The index and the selection follow at the start of the next step.
+  if (changed) {
+    index_stale_ = true;
+    active_count_ = 0;
+    for (std::uint8_t m : moving_)
+      active_count_ += m;
   }
 }
 
 void Simulation::update_neighbors() {
-  if (neighbors_.needs_rebuild(particles_))
+  const bool rebuild = all_moving_ ? neighbors_.needs_rebuild(particles_)
+                                   : neighbors_.needs_rebuild(particles_, moving_index_);
+  if (rebuild)
     rebuild_neighbors();
 }
 
 void Simulation::rebuild_neighbors() {
   if (particles_.size() < kReorderMinParticles) {
     neighbors_.build(particles_, skin_);
+    refresh_moving_index();
     return;
   }
-  // Sort the store along the grid first, then carry the contact state over.
+  // Sort the store along the grid first, then carry the contact state and
+  // the domain flags over.
   const std::vector<std::uint32_t> order =
       spatial_order(particles_.position, 2.0 * max_radius_ + skin_);
   particles_.permute(order);
+  auto permute = [&order](auto& values) {
+    std::remove_reference_t<decltype(values)> permuted(values.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      permuted[k] = values[order[k]];
+    values.swap(permuted);
+  };
+  permute(moving_);
+  permute(frozen_);
+  if (!frozen_list_.empty()) {
+    std::vector<std::uint32_t> new_index(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      new_index[order[k]] = static_cast<std::uint32_t>(k);
+    for (std::uint32_t& i : frozen_list_)
+      i = new_index[i];
+    sort_frozen_list();
+  }
+  if (!asleep_.empty()) {
+    permute(asleep_);
+    permute(rest_steps_);
+    permute(wake_);
+  }
   const std::size_t wall_count = walls_.size();
   if (wall_count > 0) {
     std::vector<Vec3> tangential(wall_tangential_.size());
@@ -175,10 +438,10 @@ void Simulation::rebuild_neighbors() {
     tool_element_.swap(element);
   }
   neighbors_.build(particles_, skin_, &order);
+  refresh_moving_index();
 }
 
 void Simulation::compute_contacts() {
-  const std::size_t n = particles_.size();
   const std::size_t wall_count = walls_.size();
   ParticleStore& p = particles_;
   const double dt = time_step_;
@@ -190,12 +453,72 @@ void Simulation::compute_contacts() {
       tool_scratch_.resize(threads);
   }
 
-#pragma omp parallel if (n >= kParallelMinParticles)
+  // Particle-particle contacts of pair (i, j). In the general case (not every
+  // particle moving) a pair has at least one moving particle (the selection);
+  // a still one acts as an immovable body: it gets no force, the moving one
+  // has the effective mass of a contact with a wall, and a sleeper within the
+  // skin of a fast particle is asked to wake.
+  const bool wake_requests = !wake_.empty();
+  const double wake_speed2 = sleep_.wake_speed_m_s * sleep_.wake_speed_m_s;
+  auto pair_contact = [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair, auto all_moving) {
+    constexpr bool kAllMoving = decltype(all_moving)::value;
+    const Vec3 delta = p.position[i] - p.position[j];
+    const double distance2 = norm2(delta);
+    const double radius_sum = p.radius[i] + p.radius[j];
+    bool move_i = true, move_j = true;
+    if constexpr (!kAllMoving) {
+      move_i = moving_[i] != 0;
+      move_j = moving_[j] != 0;
+      if (wake_requests && move_i != move_j) {
+        const std::uint32_t still = move_i ? j : i, mover = move_i ? i : j;
+        const double reach = radius_sum + skin_;
+        if (asleep_[still] != 0 && distance2 < reach * reach &&
+            (norm2(p.velocity[mover]) > wake_speed2 ||
+             norm2(p.angular_velocity[mover]) * p.radius[mover] * p.radius[mover] > wake_speed2))
+          wake_[still] = 1;
+      }
+    }
+    if (distance2 >= radius_sum * radius_sum) {
+      neighbors_.tangential[pair] = Vec3{};
+      neighbors_.conductance[pair] = 0.0;
+      return;
+    }
+    const double distance = std::sqrt(distance2);
+    ContactKinematics c;
+    c.normal = (1.0 / distance) * delta;
+    c.overlap = radius_sum - distance;
+    // Lever arms from each centre to the contact point (the middle of the overlap).
+    const double arm_i = p.radius[i] - 0.5 * c.overlap;
+    const double arm_j = p.radius[j] - 0.5 * c.overlap;
+    c.relative_velocity =
+        p.velocity[i] - p.velocity[j] -
+        cross(arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j], c.normal);
+    c.relative_angular_velocity = p.angular_velocity[i] - p.angular_velocity[j];
+    c.effective_radius = p.radius[i] * p.radius[j] / radius_sum;
+    c.effective_mass = (move_i && move_j) ? p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])
+                                          : (move_i ? p.mass[i] : p.mass[j]);
+    const PairConstants& pair_constants = materials_.pair(p.material[i], p.material[j]);
+    const ContactResult r = hertz_mindlin(c, pair_constants, neighbors_.tangential[pair], dt);
+    neighbors_.tangential[pair] = r.tangential_displacement;
+    neighbors_.conductance[pair] =
+        contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius);
+    // Torque of the tangential force about each centre: (contact - x) x F.
+    const Vec3 moment = cross(c.normal, r.tangential_force);
+    if (move_i) {
+      p.force[i] += r.force;
+      p.torque[i] += r.rolling_torque - arm_i * moment;
+    }
+    if (move_j) {
+      p.force[j] -= r.force;
+      p.torque[j] -= r.rolling_torque + arm_j * moment;
+    }
+  };
+
+#pragma omp parallel if (active_count_ >= kParallelMinParticles)
   {
     // Accumulators start from gravity, then each particle adds its wall
     // contacts (each particle writes only itself).
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_moving([&](std::size_t i) {
       p.force[i] = p.mass[i] * gravity_;
       p.torque[i] = Vec3{};
       for (std::size_t w = 0; w < wall_count; ++w) {
@@ -226,52 +549,30 @@ void Simulation::compute_contacts() {
         p.force[i] += r.force;
         p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
       }
-    }
+    });
 
     // Particle-tool contacts, after the walls (each particle writes only itself).
     if (tool_frame) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
+      for_each_moving([&](std::size_t i) {
         add_tool_contacts(i, *tool_frame, tool_scratch_[omp_get_thread_num()]);
+      });
     }
 
-    // Particle-particle contacts, each pair once (even slabs, then odd slabs).
-    neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
-      const Vec3 delta = p.position[i] - p.position[j];
-      const double distance2 = norm2(delta);
-      const double radius_sum = p.radius[i] + p.radius[j];
-      if (distance2 >= radius_sum * radius_sum) {
-        neighbors_.tangential[pair] = Vec3{};
-        neighbors_.conductance[pair] = 0.0;
-        return;
-      }
-      const double distance = std::sqrt(distance2);
-      ContactKinematics c;
-      c.normal = (1.0 / distance) * delta;
-      c.overlap = radius_sum - distance;
-      // Lever arms from each centre to the contact point (the middle of the overlap).
-      const double arm_i = p.radius[i] - 0.5 * c.overlap;
-      const double arm_j = p.radius[j] - 0.5 * c.overlap;
-      c.relative_velocity =
-          p.velocity[i] - p.velocity[j] -
-          cross(arm_i * p.angular_velocity[i] + arm_j * p.angular_velocity[j], c.normal);
-      c.relative_angular_velocity = p.angular_velocity[i] - p.angular_velocity[j];
-      c.effective_radius = p.radius[i] * p.radius[j] / radius_sum;
-      c.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-      const PairConstants& pair_constants = materials_.pair(p.material[i], p.material[j]);
-      const ContactResult r = hertz_mindlin(c, pair_constants, neighbors_.tangential[pair], dt);
-      neighbors_.tangential[pair] = r.tangential_displacement;
-      neighbors_.conductance[pair] =
-          contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius);
-      // Torque of the tangential force about each centre: (contact - x) x F.
-      const Vec3 moment = cross(c.normal, r.tangential_force);
-      p.force[i] += r.force;
-      p.force[j] -= r.force;
-      p.torque[i] += r.rolling_torque - arm_i * moment;
-      p.torque[j] -= r.rolling_torque + arm_j * moment;
-    });
+    // Particle-particle contacts, each pair once (even slabs, then odd slabs):
+    // every pair while all move, else the pairs with a moving particle.
+    if (all_moving_) {
+      neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+        pair_contact(i, j, pair, std::true_type{});
+      });
+    } else {
+      neighbors_.for_each_selected_pair(moving_,
+                                        [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+                                          pair_contact(i, j, pair, std::false_type{});
+                                        });
+    }
   }
 
+  evaluated_pairs_ = all_moving_ ? neighbors_.pair_count() : neighbors_.selected_pair_count();
   if (tool_)
     sum_tool_reaction();
 }
@@ -289,14 +590,13 @@ void Simulation::sum_tool_reaction() {
 void Simulation::join_tool() {
   // The tool's contacts on the current state, added to the accumulators the
   // last contact stage left (as if the tool had been there).
-  const std::size_t n = particles_.size();
   const ToolFrame frame(tool_->pose);
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (tool_scratch_.size() < threads)
     tool_scratch_.resize(threads);
-#pragma omp parallel for schedule(static) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i)
-    add_tool_contacts(i, frame, tool_scratch_[omp_get_thread_num()]);
+#pragma omp parallel if (active_count_ >= kParallelMinParticles)
+  for_each_moving(
+      [&](std::size_t i) { add_tool_contacts(i, frame, tool_scratch_[omp_get_thread_num()]); });
   sum_tool_reaction();
 }
 
@@ -562,6 +862,8 @@ SimulationSnapshot Simulation::snapshot() const {
     t.torque = tool_torque_;
     t.heat_j = tool_heat_j_;
   }
+  s.asleep = asleep_;
+  s.rest_steps = rest_steps_;
   return s;
 }
 
@@ -571,7 +873,8 @@ void Simulation::restore(SimulationSnapshot s) {
   if (n == 0 || s.walls.size() != walls_.size() || s.wall_tangential.size() != n * walls_.size() ||
       s.wall_conductance.size() != n * walls_.size() || s.neighbors.row_start.size() != n + 1 ||
       s.neighbors.tangential.size() != pairs || s.neighbors.conductance.size() != pairs ||
-      s.neighbors.position_at_build.size() != n)
+      s.neighbors.position_at_build.size() != n || (!s.asleep.empty() && s.asleep.size() != n) ||
+      (!s.rest_steps.empty() && s.rest_steps.size() != n))
     throw std::invalid_argument("the snapshot does not match this simulation's layout");
   if (s.tool) {
     const ToolSnapshot& t = *s.tool;
@@ -601,6 +904,25 @@ void Simulation::restore(SimulationSnapshot s) {
   conductance_sum_.assign(n, 0.0);
   wall_heat_flow_.assign(n, 0.0);
   max_radius_ = *std::max_element(particles_.radius.begin(), particles_.radius.end());
+
+  // Sleep state as saved (none saved: all awake; sleeping off: ignored).
+  // Nothing is frozen until the next step applies the floor (as if it had
+  // just been set): a particle that does not move is at rest in the snapshot
+  // already, so freezing it again changes nothing, and the step continues
+  // exactly as the saved run did.
+  if (sleep_.enabled) {
+    asleep_ = s.asleep.empty() ? std::vector<std::uint8_t>(n, 0) : std::move(s.asleep);
+    rest_steps_ = s.rest_steps.empty() ? std::vector<std::uint32_t>(n, 0) : std::move(s.rest_steps);
+    wake_.assign(n, 0);
+  }
+  moving_.assign(n, 1);
+  for (std::size_t i = 0; i < n; ++i)
+    moving_[i] = is_asleep(i) ? 0 : 1;
+  frozen_.assign(n, 0);
+  frozen_list_.clear();
+  floor_applied_ = kNoFloor;
+  refresh_moving_index();
+
   if (tool_) {
     reset_tool_state();
     if (s.tool) {

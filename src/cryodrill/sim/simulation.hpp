@@ -9,6 +9,16 @@
 //                pair contacts; the tool's reaction
 //   kKick        v += dt/2 F/m, omega += dt/2 T/I                      (integrator)
 //   kHeat        every N steps: contact heat flows, then T += dt_th Q/(m c(T))
+//   kDomain      (bookkeeping, at both ends of the step) which particles the
+//                integrators move: the active floor, sleeping
+//
+// Dynamic domain (DESIGN.md 1.5, paper 4.1) and sleeping (issue 8): a
+// particle below the active floor, or asleep, is not integrated. It keeps its
+// position, its velocity and accumulators are zero, walls and the tool do not
+// act on it, and a pair of two such particles is not evaluated; one touching
+// a moving particle acts on it as an immovable body. Heat still flows on every
+// contact, on the conductance each pair had when it was last evaluated.
+// docs/model.md gives the rules and why they differ from the paper's.
 //
 // The tool (optional, drilling/tool_body.hpp) is a rigid body moved by the
 // caller: set its pose before each step. A Simulation without one does no
@@ -22,7 +32,9 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "cryodrill/contact/wall.hpp"
@@ -34,6 +46,26 @@
 
 namespace cryodrill {
 
+// Sleeping (issue 8): a particle that has stayed at rest for rest_time_s, far
+// from the tool, stops being integrated mechanically (it keeps conducting heat
+// on its contacts) until something moving comes within reach. Off by default.
+struct SleepSettings {
+  bool enabled = false;
+  // At rest: centre speed and surface speed |omega| r both below speed_m_s,
+  // and the unbalanced acceleration |F|/m below acceleration_m_s2, at the end
+  // of every step for rest_time_s.
+  double speed_m_s = 1.0e-3;
+  double acceleration_m_s2 = 0.5;
+  double rest_time_s = 0.01;
+  // A sleeper wakes when a moving particle with centre or surface speed above
+  // wake_speed_m_s comes within the neighbour skin of its surface, when it
+  // comes within the skin of a wall that moves, or when the tool's bounding
+  // cylinder widened by tool_margin_m reaches it (no particle falls asleep
+  // there either).
+  double wake_speed_m_s = 2.0e-3;
+  double tool_margin_m = 0.005;
+};
+
 struct SimulationConfig {
   double time_step_s = 0.0;  // 0: rayleigh_fraction x Rayleigh time of the smallest particle
   double rayleigh_fraction = 0.2;
@@ -44,6 +76,7 @@ struct SimulationConfig {
   // come as often as asked.
   double max_thermal_interval_s = 0.0;
   double neighbor_skin_m = 0.0;  // 0: 0.4 x smallest radius
+  SleepSettings sleep;
 };
 
 // Global quantities at the current time (all sums in a fixed order).
@@ -56,11 +89,12 @@ struct Diagnostics {
   std::uint64_t contacts = 0;   // particle-particle, -wall and -tool (in slots) contacts
 };
 
-enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kCount };
+enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kDomain, kCount };
 
-// "kick_drift", "neighbors", "contacts", "kick", "heat": for reports.
+// "kick_drift", "neighbors", "contacts", "kick", "heat", "domain": for reports.
 inline const char* stage_name(Stage stage) {
-  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts", "kick", "heat"};
+  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts",
+                                    "kick",       "heat",      "domain"};
   return kNames[static_cast<int>(stage)];
 }
 
@@ -95,6 +129,10 @@ struct SimulationSnapshot {
   double wall_heat_j = 0.0;
   std::uint64_t random_state = 0;    // for stages that draw random numbers (none yet)
   std::optional<ToolSnapshot> tool;  // none: no tool
+  // Sleeping, per particle (both empty when sleeping is off): 1 when asleep,
+  // and the steps it has been at rest while awake.
+  std::vector<std::uint8_t> asleep;
+  std::vector<std::uint32_t> rest_steps;
 };
 
 class Simulation {
@@ -154,6 +192,29 @@ class Simulation {
   // ToolBody::element_heat_w at each heat update.
   double tool_heat_j() const { return tool_heat_j_; }
 
+  // The dynamic computational domain (DESIGN.md 1.5): from the next step on,
+  // particles whose centre lies below z_m are frozen (not integrated). The
+  // default, -infinity, freezes none and gives the bits of a Simulation that
+  // never had a floor. The caller sets it before each step (drilling: the tip
+  // height less 15 mm). Throws std::invalid_argument for NaN.
+  void set_active_floor(double z_m);
+  double active_floor() const { return active_floor_; }
+  // Particles that move (above the floor and awake), and whether particle i
+  // does (for output: the VTU "active flag"). After a step: those it
+  // integrated, less those that fell asleep at its end, plus those that woke
+  // (the next step applies the floor again). Before the first step, and
+  // right after restore, only sleepers are reported still.
+  std::size_t active_particles() const { return active_count_; }
+  bool is_active(std::size_t i) const { return moving_[i] != 0; }
+  std::span<const std::uint8_t> active_flags() const { return moving_; }
+  // Whether particle i is asleep now (it will not be integrated by the next
+  // step); always false with sleeping off.
+  bool is_asleep(std::size_t i) const { return !asleep_.empty() && asleep_[i] != 0; }
+  std::size_t asleep_particles() const;
+  // Particle pairs the last contact stage evaluated: those of the neighbour
+  // list with at least one integrated particle.
+  std::size_t evaluated_pairs() const { return evaluated_pairs_; }
+
   SimulationSnapshot snapshot() const;
   // Replaces the whole evolving state. Throws std::invalid_argument when the
   // snapshot does not fit (particle or wall count, array sizes, a tool in the
@@ -178,6 +239,24 @@ class Simulation {
  private:
   void kick(double half_dt);
   void kick_drift(double half_dt, double dt);  // kick, then drift, in one pass
+  // Calls body(i) for every integrated particle, as an orphaned `omp for`.
+  template <class Body>
+  void for_each_moving(Body&& body);
+  // Start of a step: which particles this step integrates (the floor and the
+  // sleep flags); a particle that stops being integrated is brought to rest.
+  void apply_domain();
+  void freeze(std::size_t i);  // below the floor: at rest, not asleep
+  void sort_frozen_list();     // by height, then index
+  // Rest: zero velocities and accumulators, empty tool slots and reaction share.
+  void bring_to_rest(std::size_t i);
+  // After the flags changed or the list was rebuilt: the index list of the
+  // integrated particles and the neighbour list's selection of pairs.
+  void refresh_moving_index();
+  // End of a step (sleeping on): rest counters, waking and falling asleep.
+  void update_sleep();
+  // Whether world point `center` of a sphere of `radius` is within `margin`
+  // of the tool's bounding cylinder (false without a tool).
+  bool near_tool(const ToolFrame& frame, const Vec3& center, double radius, double margin) const;
   void update_neighbors();
   void rebuild_neighbors();  // sorts the store in space (large beds), then builds the list
   void compute_contacts();
@@ -241,6 +320,35 @@ class Simulation {
   std::vector<double> tool_slot_heat_;
   std::vector<ToolScratch> tool_scratch_;
   std::array<double, static_cast<int>(Stage::kCount)> stage_seconds_{};
+
+  // Dynamic domain and sleeping. Per particle, reordered with the store:
+  // moving_ (1: integrated) and frozen_ (1: below the floor), written by
+  // apply_domain at the start of a step and by update_sleep at its end.
+  // moving_index_ lists the moving particles in ascending order (empty while
+  // all move: the fast path, exactly the engine before the domain existed);
+  // it and the neighbour list's selection are refreshed when a flag changes
+  // (index_stale_: at the start of the next step). frozen_list_ holds the
+  // frozen particles by height, so the floor going down releases the top of
+  // it without a pass over all particles.
+  double active_floor_ = -std::numeric_limits<double>::infinity();   // m, as set
+  double floor_applied_ = -std::numeric_limits<double>::infinity();  // m, by the last step
+  std::vector<std::uint8_t> moving_;
+  std::vector<std::uint8_t> frozen_;
+  std::vector<std::uint32_t> moving_index_;
+  std::vector<std::uint32_t> frozen_list_;
+  std::vector<std::uint32_t> fresh_frozen_;  // scratch of apply_domain
+  std::size_t active_count_ = 0;
+  std::size_t evaluated_pairs_ = 0;  // written by the contact stage
+  bool all_moving_ = true;
+  bool index_stale_ = false;
+  SleepSettings sleep_;
+  std::uint32_t sleep_after_steps_ = 0;  // rest_time_s in steps
+  // Per particle while sleeping is on (empty otherwise), written by
+  // update_sleep: asleep flag and steps at rest; wake_ is the contact
+  // stage's request to wake a sleeper (zero between steps).
+  std::vector<std::uint8_t> asleep_;
+  std::vector<std::uint32_t> rest_steps_;
+  std::vector<std::uint8_t> wake_;
 };
 
 // Rayleigh time of a sphere: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
