@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
@@ -91,6 +92,21 @@ TEST(DrillingScenario, StartsAboveTheSoilUnderTheTool) {
   // The top layer's tops are at 2 x 1.9 mm + 2 mm = 5.8 mm; the tip 0.3 mm above.
   EXPECT_NEAR(run.settings().start_tip_height_m, 0.0058 + 0.0003, 1e-12);
   EXPECT_NEAR(run.simulation().tool()->pose.tip_height_m, 0.0061, 1e-12);
+}
+
+TEST(DrillingScenario, FlowRegimeIsTheInertialNumberAtTheTool) {
+  const fs::path dir = scratch_dir("drilling_scenario_flow");
+  write_lattice_bed(dir / "bed.csv");
+  write_text(dir / "case.toml", kDrillingScenario);
+  const DrillingRun run = build_drilling_run(load_scenario_file(dir / "case.toml"));
+  const FlowRegime flow = flow_regime(run, 9.81);
+  // 120 rpm at the 10 mm envelope; 2 mm spheres of 3000 kg/m3 under 1.5 mm of soil:
+  // I = (v / 10 d) d / sqrt(0.6 g h) = v / (10 sqrt(0.6 g h)).
+  const double v = 2.0 * std::numbers::pi * 120.0 / 60.0 * 0.010;
+  EXPECT_NEAR(flow.tip_speed_m_s, v, 1e-12);
+  EXPECT_NEAR(flow.diameter_m, 0.002, 1e-15);
+  EXPECT_NEAR(flow.pressure_pa, 0.6 * 3000.0 * 9.81 * 0.0015, 1e-9);
+  EXPECT_NEAR(flow.inertial_number, v / (10.0 * std::sqrt(0.6 * 9.81 * 0.0015)), 1e-12);
 }
 
 TEST(DrillingScenario, MeshVerbWritesTheAugerAndDamagedStlIsAnError) {

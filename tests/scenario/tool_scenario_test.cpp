@@ -187,6 +187,17 @@ TEST(ToolScenario, BadInputNamesTheKeyAndLine) {
                "tool.auger: pipe_outer_diameter_m");
 }
 
+TEST(ToolScenario, SleepTableTurnsSleepingOn) {
+  EXPECT_FALSE(load(kBed + kTool).simulation.sleep.enabled);
+  const Scenario s = load("[simulation.sleep]\nrest_time_s = 0.02\n" + kBed + kTool);
+  EXPECT_TRUE(s.simulation.sleep.enabled);
+  EXPECT_EQ(s.simulation.sleep.rest_time_s, 0.02);
+  EXPECT_EQ(resolved_toml(load(resolved_toml(s))), resolved_toml(s));
+  EXPECT_NE(error_of("[simulation.sleep]\nspeed_m_s = 0.0\n" + kBed + kTool)
+                .find("simulation.sleep.speed_m_s: must be > 0"),
+            std::string::npos);
+}
+
 TEST(ToolScenario, OverridesReachTheDrillingKeys) {
   const Scenario s = load(kBed + kTool, {"drilling.feed_mm_min=25.0", "tool.rod.emissivity=0.5"});
   EXPECT_DOUBLE_EQ(s.tool->drive.feed_m_s, 25e-3 / 60.0);

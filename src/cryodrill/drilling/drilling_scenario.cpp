@@ -84,6 +84,38 @@ void write_tool_vtu(const std::filesystem::path& path, const ToolBody& tool) {
   write_triangles_vtu(path, points, mesh.triangles, {temperature, element});
 }
 
+FlowRegime flow_regime(const DrillingRun& run, double gravity_m_s2) {
+  const Simulation& sim = run.simulation();
+  const ParticleStore& p = sim.particles();
+  const DrillingSettings& s = run.settings();
+  const double reach = sim.tool()->bounding_radius_m() + s.surface_margin_m;
+  double diameter_sum = 0.0;
+  double density_sum = 0.0;
+  std::size_t near = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.position[i].x - s.axis_x_m;
+    const double dy = p.position[i].y - s.axis_y_m;
+    if (dx * dx + dy * dy > reach * reach)
+      continue;
+    ++near;
+    diameter_sum += 2.0 * p.radius[i];
+    density_sum += sim.materials()[p.material[i]].density_kg_m3;
+  }
+  FlowRegime flow;
+  flow.tip_speed_m_s = std::abs(run.angular_velocity()) * sim.tool()->bounding_radius_m();
+  if (near == 0)
+    return flow;
+  flow.diameter_m = diameter_sum / static_cast<double>(near);
+  const double density = density_sum / static_cast<double>(near);
+  const double depth = s.start_tip_height_m - final_tip_height(s);
+  flow.pressure_pa = 0.6 * density * gravity_m_s2 * depth;
+  if (flow.pressure_pa > 0.0) {
+    const double shear_rate = flow.tip_speed_m_s / (10.0 * flow.diameter_m);
+    flow.inertial_number = shear_rate * flow.diameter_m / std::sqrt(flow.pressure_pa / density);
+  }
+  return flow;
+}
+
 DrillingRun build_drilling_run(const Scenario& scenario, const std::filesystem::path& output_dir) {
   if (!scenario.tool)
     throw std::invalid_argument(

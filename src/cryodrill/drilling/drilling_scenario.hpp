@@ -54,6 +54,24 @@ std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBod
 // centroid's height above the tip; °C) and the 1-based element number.
 void write_tool_vtu(const std::filesystem::path& path, const ToolBody& tool);
 
+// Is the soil's flow at the tool quasi-static (DESIGN.md 1.6)? Time scaling
+// holds only while it is. The inertial number of the shear at the tool,
+//   I = gamma_dot d / sqrt(p / rho_s),  gamma_dot = v_tip / (10 d),
+// with v_tip the flights' speed in the simulation (rpm x S), d the mean
+// diameter of the particles within reach of the tool, rho_s their density and
+// p = 0.6 rho_s g h the weight of the soil above the final depth h (a bulk
+// density of 0.6 rho_s). Dense granular flow is quasi-static for I below
+// about 1e-3 and collisional above about 1e-1 (GDR MiDi, Eur. Phys. J. E 14,
+// 341, 2004); between, its friction grows with I. An estimate within a factor
+// of a few: the soil partly turns with the flights.
+struct FlowRegime {
+  double tip_speed_m_s = 0.0;  // in the simulation
+  double diameter_m = 0.0;
+  double pressure_pa = 0.0;
+  double inertial_number = 0.0;
+};
+FlowRegime flow_regime(const DrillingRun& run, double gravity_m_s2);
+
 // The simulation of the scenario (build_simulation), the tool at its start
 // pose and the drive, writing its CSV files into `output_dir` (nothing when
 // empty). An omitted start height puts the tip start_clearance_m above the

@@ -472,7 +472,7 @@ std::string read_material_reference(const TableReader& reader, std::string_view 
 SimulationSettings read_simulation(const Origins& origins, const toml::table& table) {
   const TableReader reader(origins, table, "simulation",
                            {"duration_s", "time_step_s", "rayleigh_fraction", "gravity_m_s2",
-                            "thermal_every", "neighbor_skin_m", "threads", "time_scale"});
+                            "thermal_every", "neighbor_skin_m", "threads", "time_scale", "sleep"});
   SimulationSettings simulation;
   simulation.duration_s = reader.number("duration_s", simulation.duration_s, kPositive);
   simulation.time_step_s = reader.number("time_step_s", simulation.time_step_s, kNonNegative);
@@ -486,6 +486,18 @@ SimulationSettings read_simulation(const Origins& origins, const toml::table& ta
   simulation.threads = static_cast<int>(reader.integer("threads", simulation.threads, 0, kIntMax));
   simulation.time_scale =
       reader.number("time_scale", simulation.time_scale, {1.0, true, 1.0e4, true});
+  if (const toml::table* sleep = reader.subtable("sleep")) {
+    const TableReader s(origins, *sleep, "simulation.sleep",
+                        {"enabled", "speed_m_s", "acceleration_m_s2", "rest_time_s",
+                         "wake_speed_m_s", "tool_margin_m"});
+    SleepSettings& z = simulation.sleep;
+    z.enabled = s.boolean("enabled", true);  // the table asks for it
+    z.speed_m_s = s.number("speed_m_s", z.speed_m_s, kPositive);
+    z.acceleration_m_s2 = s.number("acceleration_m_s2", z.acceleration_m_s2, kPositive);
+    z.rest_time_s = s.number("rest_time_s", z.rest_time_s, kNonNegative);
+    z.wake_speed_m_s = s.number("wake_speed_m_s", z.wake_speed_m_s, kPositive);
+    z.tool_margin_m = s.number("tool_margin_m", z.tool_margin_m, kNonNegative);
+  }
   return simulation;
 }
 
@@ -1875,6 +1887,14 @@ std::string resolved_toml(const Scenario& scenario) {
   line("neighbor_skin_m", format_number(simulation.neighbor_skin_m));
   line("threads", fmt::format("{}", simulation.threads));
   line("time_scale", format_number(simulation.time_scale));
+  const SleepSettings& sleep = simulation.sleep;
+  out += "\n[simulation.sleep]\n";
+  line("enabled", sleep.enabled ? "true" : "false");
+  line("speed_m_s", format_number(sleep.speed_m_s));
+  line("acceleration_m_s2", format_number(sleep.acceleration_m_s2));
+  line("rest_time_s", format_number(sleep.rest_time_s));
+  line("wake_speed_m_s", format_number(sleep.wake_speed_m_s));
+  line("tool_margin_m", format_number(sleep.tool_margin_m));
 
   out += "\n[output]\n";
   line("timeseries_every_s", format_number(scenario.output.timeseries_every_s));

@@ -17,6 +17,7 @@
 #include "cryodrill/ice/sublimation.hpp"
 #include "cryodrill/math/vec3.hpp"
 #include "cryodrill/mesh/auger.hpp"
+#include "cryodrill/sim/sleep_settings.hpp"
 
 namespace cryodrill {
 
@@ -34,6 +35,7 @@ struct SimulationSettings {
   // feed x S) and every heat capacity is divided by S, so the thermal history
   // is compressed by S; every output is in physical time. 1: off.
   double time_scale = 1.0;
+  SleepSettings sleep;  // [simulation.sleep]: resting particles far from the tool
 };
 
 struct OutputSettings {

@@ -83,6 +83,7 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   c.rayleigh_fraction = s.rayleigh_fraction;
   c.gravity_m_s2 = s.gravity_m_s2;
   c.thermal_every = s.thermal_every;
+  c.sleep = s.sleep;
   // Rows are taken at heat updates: at least four heat updates per row, in
   // the simulation's time (physical / S).
   c.max_thermal_interval_s = scenario.output.timeseries_every_s / s.time_scale / 4.0;

@@ -116,7 +116,7 @@ class DrillingRecord {
     rows_ = s.at("rows");
   }
 
-  // For a checkpoint: doubles round trip exactly through nlohmann::json,
+  // For a checkpoint: doubles round trip exactly through json,
   // which has no infinity (a peak not yet seen is stored as null).
   json state() const {
     const auto peak = [](const Peak& p) { return json{value(p.value), p.time_s}; };
@@ -232,9 +232,12 @@ class DrillingRecord {
   std::size_t rows_ = 0;
 };
 
-}  // namespace
-
-namespace {
+// Above this inertial number at the tool a run warns that its flow is not
+// quasi-static. In the mu(I) rheology, mu = mu_s + (mu_2 - mu_s) / (1 + I_0/I)
+// with I_0 ~ 0.28 (Jop, Forterre & Pouliquen, Nature 441, 727, 2006): at
+// I = 0.05 the friction has risen by 15 % of (mu_2 - mu_s), a few % of the
+// torque; the paper's own cases (S = 1) sit near 0.02.
+constexpr double kQuasiStaticInertialNumber = 0.05;
 
 // A particle whose state is not finite, or faster than any drilling flow
 // (kRunawaySpeed), means the step is too long for the contacts: stop before
@@ -289,16 +292,16 @@ ParticleLabels particle_labels(const Scenario& scenario, std::size_t count) {
 // summary.json's "ice": the loss of the whole soil, and for a drilling run
 // the verdict (issue 7): the loss of the sample and of its worst particle
 // against the scenario's threshold.
-nlohmann::json ice_summary(const IceInventory& ice, const ParticleStore& particles,
-                           const std::vector<bool>* sample, double threshold_pct) {
+json ice_summary(const IceInventory& ice, const ParticleStore& particles,
+                 const std::vector<bool>* sample, double threshold_pct) {
   const auto totals = [](const IceInventory::Totals& t) {
-    return nlohmann::json{{"particles_with_ice", t.particles},
-                          {"initial_kg", t.initial_kg},
-                          {"lost_kg", t.lost_kg},
-                          {"lost_pct", t.lost_pct},
-                          {"max_particle_loss_pct", t.max_particle_loss_pct}};
+    return json{{"particles_with_ice", t.particles},
+                {"initial_kg", t.initial_kg},
+                {"lost_kg", t.lost_kg},
+                {"lost_pct", t.lost_pct},
+                {"max_particle_loss_pct", t.max_particle_loss_pct}};
   };
-  nlohmann::json j;
+  json j;
   j["soil"] = totals(ice.totals(particles));
   j["threshold_pct"] = threshold_pct;
   if (sample == nullptr)
@@ -306,7 +309,7 @@ nlohmann::json ice_summary(const IceInventory& ice, const ParticleStore& particl
   const IceInventory::Totals s = ice.totals(particles, sample);
   j["sample"] = totals(s);
   const bool survives = s.max_particle_loss_pct <= threshold_pct && s.lost_pct <= threshold_pct;
-  j["survives"] = s.particles == 0 ? nlohmann::json(nullptr) : nlohmann::json(survives);
+  j["survives"] = s.particles == 0 ? json(nullptr) : json(survives);
   j["verdict"] =
       s.particles == 0
           ? std::string("no ice in the sample to judge")
@@ -344,7 +347,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   if (!resumed)
     write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
   const std::uint64_t hash = run_settings_hash(scenario);
-  const nlohmann::json saved = resumed ? nlohmann::json::parse(resumed_state) : nlohmann::json();
+  const json saved = resumed ? json::parse(resumed_state) : json();
 
   // A drilling run (it owns its simulation) or a bed on its own; resumed,
   // built the same way and then given the checkpoint's state.
@@ -402,7 +405,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   LoopState loop;
   loop.first_step = sim.step_count();
   if (resumed) {
-    const nlohmann::json& l = saved.at("loop");
+    const json& l = saved.at("loop");
     loop.rows = l.at("rows");
     loop.snapshots = l.at("snapshots");
     loop.progress = l.at("progress");
@@ -418,7 +421,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
     timeseries.emplace(dir / "timeseries.csv", timeseries_columns());
   PvdSeries series(dir / "particles.pvd");
   if (resumed)
-    for (const nlohmann::json& e : saved.at("pvd"))
+    for (const json& e : saved.at("pvd"))
       series.add(e.at(0), e.at(1), e.at(2));
   const auto snapshot = [&] {
     const std::string particles =
@@ -451,7 +454,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   const std::filesystem::path checkpoint = dir / "checkpoint.ckpt";
   const auto write_run_checkpoint = [&] {
     check_state(sim, now());
-    nlohmann::json state;
+    json state;
     state["loop"] = {{"rows", rows.count()},
                      {"snapshots", snapshots.count()},
                      {"progress", progress_lines.count()},
@@ -459,7 +462,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
                      {"last_row_time", loop.last_row_time},
                      {"first_step", loop.first_step},
                      {"timeseries_rows", timeseries->rows()}};
-    nlohmann::json pvd = nlohmann::json::array();
+    json pvd = json::array();
     for (const PvdSeries::Entry& e : series.entries())
       pvd.push_back({e.time_s, e.file, e.part});
     state["pvd"] = pvd;
@@ -470,6 +473,21 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
     state["ice"] = ice.remaining_by_id();
     write_checkpoint(checkpoint, {kCheckpointVersion, hash, "run", state.dump()}, sim.snapshot());
   };
+
+  // Is the flow at the tool quasi-static (time scaling holds only then)?
+  std::optional<FlowRegime> flow;
+  if (drilling) {
+    flow = flow_regime(*drilling, norm(scenario.simulation.gravity_m_s2));
+    if (options.progress && flow->inertial_number > kQuasiStaticInertialNumber)
+      *options.progress << fmt::format(
+          "cryodrill: warning: the flow at the tool is not quasi-static (inertial number {:.2g} "
+          "> {}: flights at {:.3g} m/s in soil {:.3g} m deep){}\n",
+          flow->inertial_number, kQuasiStaticInertialNumber, flow->tip_speed_m_s,
+          drilling->settings().start_tip_height_m - final_tip_height(drilling->settings()),
+          scale > 1.0 ? "; the time scale speeds the mechanics up, so results depend on it: "
+                        "compare with a smaller simulation.time_scale"
+                      : "");
+  }
 
   const std::uint64_t session_first_step = sim.step_count();
   const double start_wall = omp_get_wtime();
@@ -586,7 +604,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   write_particle_csv(dir / "particles_final.csv", sim.particles(), sim.materials());
 
   // summary.json.
-  nlohmann::json summary;
+  json summary;
   summary["scenario"] = scenario.source.string();
   summary["particles"] = report.particles;
   summary["steps"] = report.steps;
@@ -597,7 +615,7 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   summary["wall_time_s"] = wall;
   summary["resumed"] = resumed.has_value();
   summary["particle_steps_per_s"] = report.particle_steps_per_s;
-  nlohmann::json stages;
+  json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim.stage_seconds()[k];
   // The tool's contacts are inside "contacts"; the rod and the output are
@@ -606,6 +624,14 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   stages["tool_rod"] = drilling ? drilling->rod_seconds() : 0.0;
   stages["output"] = output_seconds + (drilling ? drilling->output_seconds() : 0.0);
   summary["stage_wall_time_s"] = stages;
+  if (flow)
+    summary["flow_at_tool"] = {
+        {"tip_speed_m_s", flow->tip_speed_m_s},
+        {"tip_speed_physical_m_s", flow->tip_speed_m_s / scale},
+        {"particle_diameter_m", flow->diameter_m},
+        {"pressure_at_final_depth_pa", flow->pressure_pa},
+        {"inertial_number", flow->inertial_number},
+        {"quasi_static", flow->inertial_number <= kQuasiStaticInertialNumber}};
   summary["final"] = {{"mean_temperature_c", celsius(report.final_state.mean_temperature_k)},
                       {"max_temperature_c", celsius(report.final_state.max_temperature_k)},
                       {"kinetic_energy_j", report.final_state.kinetic_energy_j},
