@@ -194,22 +194,6 @@ int run(const Options& options) {
 }  // namespace cryodrill
 
 int main(int argc, char** argv) {
-  std::optional<cryodrill::Options> options;
-  try {
-    options = cryodrill::parse_options(argc, argv);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    cryodrill::print_usage();
-    return 2;
-  }
-  if (!options) {
-    cryodrill::print_usage();
-    return 0;
-  }
-  try {
-    return cryodrill::run(*options);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 3;
-  }
+  return cryodrill::bench::bench_main(argc, argv, cryodrill::parse_options, cryodrill::print_usage,
+                                      cryodrill::run);
 }

@@ -298,4 +298,30 @@ inline std::string stage_line(int threads,
   return line;
 }
 
+// A benchmark's main(): `parse(argc, argv)` gives its options (an empty
+// optional when it was asked for help); a bad command line prints the error
+// and `usage()` and exits with 2; `run(options)` is the exit status, and an
+// error while running exits with 3.
+template <class Parse, class Usage, class Run>
+int bench_main(int argc, char** argv, Parse parse, Usage usage, Run run) {
+  decltype(parse(argc, argv)) options;
+  try {
+    options = parse(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    usage();
+    return 2;
+  }
+  if (!options) {
+    usage();
+    return 0;
+  }
+  try {
+    return run(*options);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 3;
+  }
+}
+
 }  // namespace cryodrill::bench
