@@ -32,7 +32,7 @@ struct CheckpointHeader {
   std::string label;  // free text: what wrote it ("prepare", "run"), for humans
   // The state of whatever drives the simulation (a drilling run, the run's
   // schedules), as its own text; empty when there is none.
-  std::string driver_state;
+  std::string driver_state = {};
 };
 
 // Writes `snapshot` with `header` (its driver_state too) to `path` atomically.

@@ -31,7 +31,7 @@ struct RunOptions {
   bool progress_is_terminal = false;
   // Asked between steps: true stops the run cleanly with a checkpoint
   // (the CLI's SIGINT and SIGTERM handler).
-  std::function<bool()> should_stop;
+  std::function<bool()> should_stop = {};
 };
 
 struct RunReport {
