@@ -3,7 +3,8 @@
 //
 // Per mechanical step: the tool's pose at the END of the step is set (angle
 // omega t, tip start - feed t until the final tip height, then held, still
-// turning), the simulation steps, and the drilling torque M (the soil's
+// turning), with domain_below_tip_m the simulation's active floor that far
+// below the tip, the simulation steps, and the drilling torque M (the soil's
 // reaction against the turning sense) is added to a sum in step order.
 //
 // Per heat update of the simulation (steps_since_heat() == 0 after a step):
