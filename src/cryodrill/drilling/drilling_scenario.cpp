@@ -42,9 +42,7 @@ std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBod
   return inside;
 }
 
-SoilState soil_state(const ParticleStore& particles, const ToolBody& tool,
-                     const SampleRegion& region) {
-  const std::vector<bool> inside = in_sample_region(particles, tool, region);
+SoilState soil_state(const ParticleStore& particles, const std::vector<bool>& inside) {
   SoilState state;
   double mass = 0.0;
   double mass_temperature = 0.0;

@@ -42,8 +42,8 @@ struct SoilState {
   double sample_max_k = -std::numeric_limits<double>::infinity();
   double soil_max_k = -std::numeric_limits<double>::infinity();
 };
-SoilState soil_state(const ParticleStore& particles, const ToolBody& tool,
-                     const SampleRegion& region);
+// `in_sample`: in_sample_region() of the same state (store order).
+SoilState soil_state(const ParticleStore& particles, const std::vector<bool>& in_sample);
 
 // Per particle: whether it lies in the sampled region now (tool frame).
 std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBody& tool,

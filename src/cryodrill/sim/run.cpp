@@ -145,8 +145,8 @@ class DrillingRecord {
   // A row of soil.csv (and the sample peaks).
   void row(const DrillingRun& run, const IceInventory& ice) {
     const Simulation& sim = run.simulation();
-    last_ = soil_state(sim.particles(), *sim.tool(), region_);
     const std::vector<bool> in_sample = in_sample_region(sim.particles(), *sim.tool(), region_);
+    last_ = soil_state(sim.particles(), in_sample);
     const IceInventory::Totals sample_ice = ice.totals(sim.particles(), &in_sample);
     const IceInventory::Totals soil_ice = ice.totals(sim.particles());
     const double t = run.physical_time();
