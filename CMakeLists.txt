@@ -25,8 +25,10 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Warnings and the floating-point rules that keep results bit-for-bit
 # reproducible: no fused multiply-add contraction, no fast-math.
+# -fno-math-errno changes no value (sqrt is correctly rounded either way); it
+# lets sqrt compile to one instruction instead of a call guarded for errno.
 add_library(cryodrill_options INTERFACE)
-target_compile_options(cryodrill_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
+target_compile_options(cryodrill_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno
                                                    $<$<BOOL:${CRYODRILL_WERROR}>:-Werror>
                                                    $<$<BOOL:${CRYODRILL_NATIVE}>:-march=native>)
 if(CRYODRILL_SANITIZE)

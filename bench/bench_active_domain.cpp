@@ -53,35 +53,33 @@ void print_usage() {
 // Returns no options when --help was asked for; throws on a bad option.
 std::optional<Options> parse_options(int argc, char** argv) {
   Options options;
-  for (int k = 1; k < argc; ++k) {
-    const std::string_view key = argv[k];
-    if (key == "--help" || key == "-h")
-      return std::nullopt;
-    if (k + 1 >= argc)
-      throw std::invalid_argument(fmt::format("{} needs a value", key));
-    const std::string value = argv[++k];
-    if (key == "--particles") {
-      options.particles = bench::parse_int(key, value, 1);
-    } else if (key == "--settle-s") {
-      options.settle_s = bench::parse_positive_double(key, value);
-    } else if (key == "--steps") {
-      options.steps = bench::parse_int(key, value, 1);
-    } else if (key == "--warmup") {
-      options.warmup_steps = bench::parse_int(key, value, 0);
-    } else if (key == "--threads-list") {
-      options.threads_list = bench::parse_threads_list(key, value);
-    } else if (key == "--frozen-fraction") {
-      options.frozen_fraction = bench::parse_positive_double(key, value);
-      if (options.frozen_fraction >= 1.0)
-        throw std::invalid_argument("--frozen-fraction expects a number in (0, 1)");
-    } else if (key == "--cylinder-radius-m") {
-      options.cylinder_radius_m = bench::parse_positive_double(key, value);
-    } else if (key == "--thermal-every") {
-      options.thermal_every = bench::parse_int(key, value, 0);
-    } else {
-      throw std::invalid_argument(fmt::format("unknown option {}", key));
-    }
-  }
+  const bool run =
+      bench::parse_key_values(argc, argv, [&](std::string_view key, const std::string& value) {
+        if (key == "--particles") {
+          options.particles = bench::parse_int(key, value, 1);
+        } else if (key == "--settle-s") {
+          options.settle_s = bench::parse_positive_double(key, value);
+        } else if (key == "--steps") {
+          options.steps = bench::parse_int(key, value, 1);
+        } else if (key == "--warmup") {
+          options.warmup_steps = bench::parse_int(key, value, 0);
+        } else if (key == "--threads-list") {
+          options.threads_list = bench::parse_threads_list(key, value);
+        } else if (key == "--frozen-fraction") {
+          options.frozen_fraction = bench::parse_positive_double(key, value);
+          if (options.frozen_fraction >= 1.0)
+            throw std::invalid_argument("--frozen-fraction expects a number in (0, 1)");
+        } else if (key == "--cylinder-radius-m") {
+          options.cylinder_radius_m = bench::parse_positive_double(key, value);
+        } else if (key == "--thermal-every") {
+          options.thermal_every = bench::parse_int(key, value, 0);
+        } else {
+          return false;
+        }
+        return true;
+      });
+  if (!run)
+    return std::nullopt;
   return options;
 }
 
@@ -181,13 +179,7 @@ int run(const Options& options) {
   for (const TimedRun& r : runs)
     for (const TimedRun& s : runs)
       equal = equal && (r.frozen != s.frozen || r.hash == s.hash);
-  fmt::print("hashes equal={}\n", equal ? "yes" : "no");
-  fmt::print("memory peak_rss_mib={:.1f}\n", bench::peak_memory_mib());
-  if (!equal) {
-    fmt::print(stderr, "error: the state hash differs between thread counts\n");
-    return 1;
-  }
-  return 0;
+  return bench::finish(options.threads_list, equal);
 }
 
 }  // namespace

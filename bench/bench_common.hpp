@@ -298,6 +298,40 @@ inline std::string stage_line(int threads,
   return line;
 }
 
+// Reads `--key value` pairs: `set(key, value)` applies one and returns false
+// for a key it does not know. Returns false when --help was asked for; throws
+// std::invalid_argument on a key without a value or an unknown key.
+template <class Set>
+bool parse_key_values(int argc, char** argv, Set set) {
+  for (int k = 1; k < argc; ++k) {
+    const std::string_view key = argv[k];
+    if (key == "--help" || key == "-h")
+      return false;
+    if (k + 1 >= argc)
+      throw std::invalid_argument(fmt::format("{} needs a value", key));
+    const std::string value = argv[++k];
+    if (!set(key, value))
+      throw std::invalid_argument(fmt::format("unknown option {}", key));
+  }
+  return true;
+}
+
+// The last lines of a benchmark: `hashes threads=1,2 equal=yes|no` (whether
+// the runs of every thread count ended in the same state) and the peak
+// memory. Returns the exit status: 1 when the states differ.
+inline int finish(const std::vector<int>& threads, bool equal) {
+  std::string list;
+  for (int t : threads)
+    list += fmt::format("{}{}", list.empty() ? "" : ",", t);
+  fmt::print("hashes threads={} equal={}\n", list, equal ? "yes" : "no");
+  fmt::print("memory peak_rss_mib={:.1f}\n", peak_memory_mib());
+  if (!equal) {
+    fmt::print(stderr, "error: the state hash differs between thread counts\n");
+    return 1;
+  }
+  return 0;
+}
+
 // A benchmark's main(): `parse(argc, argv)` gives its options (an empty
 // optional when it was asked for help); a bad command line prints the error
 // and `usage()` and exits with 2; `run(options)` is the exit status, and an

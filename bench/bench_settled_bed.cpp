@@ -49,29 +49,26 @@ void print_usage() {
 // Returns no options when --help was asked for; throws on a bad option.
 std::optional<Options> parse_options(int argc, char** argv) {
   Options options;
-  for (int k = 1; k < argc; ++k) {
-    const std::string_view key = argv[k];
-    if (key == "--help" || key == "-h")
-      return std::nullopt;
-    if (k + 1 >= argc)
-      throw std::invalid_argument(fmt::format("{} needs a value", key));
-    const std::string value = argv[++k];
-    if (key == "--particles") {
-      options.particles = bench::parse_int(key, value, 1);
-    } else if (key == "--settle-s") {
-      options.settle_s = bench::parse_positive_double(key, value);
-    } else if (key == "--steps") {
-      options.steps = bench::parse_int(key, value, 1);
-    } else if (key == "--warmup") {
-      options.warmup_steps = bench::parse_int(key, value, 0);
-    } else if (key == "--thermal-every") {
-      options.thermal_every = bench::parse_int(key, value, 0);
-    } else if (key == "--threads-list") {
-      options.threads_list = bench::parse_threads_list(key, value);
-    } else {
-      throw std::invalid_argument(fmt::format("unknown option {}", key));
-    }
-  }
+  const bool run =
+      bench::parse_key_values(argc, argv, [&](std::string_view key, const std::string& value) {
+        if (key == "--particles")
+          options.particles = bench::parse_int(key, value, 1);
+        else if (key == "--settle-s")
+          options.settle_s = bench::parse_positive_double(key, value);
+        else if (key == "--steps")
+          options.steps = bench::parse_int(key, value, 1);
+        else if (key == "--warmup")
+          options.warmup_steps = bench::parse_int(key, value, 0);
+        else if (key == "--thermal-every")
+          options.thermal_every = bench::parse_int(key, value, 0);
+        else if (key == "--threads-list")
+          options.threads_list = bench::parse_threads_list(key, value);
+        else
+          return false;
+        return true;
+      });
+  if (!run)
+    return std::nullopt;
   return options;
 }
 
@@ -144,16 +141,7 @@ int run(const Options& options) {
   bool equal = true;
   for (const TimedRun& r : runs)
     equal = equal && r.hash == runs.front().hash;
-  std::string threads_text;
-  for (const TimedRun& r : runs)
-    threads_text += fmt::format("{}{}", threads_text.empty() ? "" : ",", r.threads);
-  fmt::print("hashes threads={} equal={}\n", threads_text, equal ? "yes" : "no");
-  fmt::print("memory peak_rss_mib={:.1f}\n", bench::peak_memory_mib());
-  if (!equal) {
-    fmt::print(stderr, "error: the state hash differs between thread counts\n");
-    return 1;
-  }
-  return 0;
+  return bench::finish(options.threads_list, equal);
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ TEST(ToolDeterminism, SameStateAndTorqueForOneAndTwoThreads) {
     // rebuilt (so store and slots were reordered).
     EXPECT_GT(touching, 1400);
     EXPECT_LT(sim.tool_heat_j(), 0.0);
-    EXPECT_GT(sim.neighbors().build_count(), 2u);
+    EXPECT_GT(sim.neighbors().build_count(), kReorderEveryBuilds);
   }
   omp_set_num_threads(saved);
   EXPECT_EQ(hashes[0], hashes[1]);

@@ -126,8 +126,12 @@ TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
     sim.step();
   EXPECT_LT(kinetic_energy_ratio(sim, gravity), settings.settle_energy_ratio);
   EXPECT_LT(unbalanced_force_ratio(sim, nullptr), settings.settle_force_ratio);
+  // Contacts within 3 %: a bed at rest still opens and closes some of its
+  // grazing contacts as it creeps. The recipe gave under 2 % with the store
+  // sorted at every rebuild and 2.6 % with it sorted at every 16th: the same
+  // preparation in another summation order.
   EXPECT_NEAR(static_cast<double>(sim.diagnostics().contacts), static_cast<double>(contacts),
-              0.02 * static_cast<double>(contacts));
+              0.03 * static_cast<double>(contacts));
 }
 
 }  // namespace

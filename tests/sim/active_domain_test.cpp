@@ -159,8 +159,9 @@ StackResult resting_stack(bool freeze_bottom) {
   r.contact_force = q.force[1].z + q.mass[1] * kGravity;
   r.overlap = 2.0 * kRadius - (q.position[1].z - q.position[0].z);
   r.bottom_position = q.position[0];
-  if (freeze_bottom)
+  if (freeze_bottom) {
     EXPECT_FALSE(sim.is_active(0));
+  }
   EXPECT_TRUE(sim.is_active(1));
   return r;
 }
@@ -266,7 +267,7 @@ TEST(ActiveDomain, OneAndTwoThreadsGiveTheSameBitsWithAMovingFloor) {
     EXPECT_LT(first_active, sim.particles().size() / 2);
     EXPECT_GT(sim.active_particles(), first_active);
     EXPECT_LT(sim.active_particles(), sim.particles().size());
-    EXPECT_GT(sim.neighbors().build_count(), 2u);
+    EXPECT_GT(sim.neighbors().build_count(), kReorderEveryBuilds);
   }
   omp_set_num_threads(saved);
   EXPECT_EQ(hashes[0], hashes[1]);

@@ -2,8 +2,9 @@
 // friction on an incrementally accumulated tangential spring, and an optional
 // constant-directional-torque rolling resistance. A pure function: it takes the
 // two bodies' relative kinematics and the pair's constants and returns forces;
-// the caller owns the contact history and applies the results. Inline, so the
-// pair loop compiles into one kernel.
+// the caller owns the contact history and applies the results. Always inlined,
+// so the pair loop compiles into one kernel (left to itself, GCC keeps it a
+// call that returns the result through memory: a third of the contact stage).
 //
 // References: Hertz (1882); Mindlin & Deresiewicz (1953); damping after Tsuji,
 // Tanaka & Ishida (1992), Powder Technol. 71:239, doi:10.1016/0032-5910(92)88030-L,
@@ -46,8 +47,10 @@ inline constexpr double kDampingPrefactor = 1.8257418583505538;
 // is the stored history from the previous step (zero for a new contact); it is
 // rotated into the current tangent plane, advanced by the tangential relative
 // velocity, and truncated so the spring and damper stay within mu |F_n|.
-inline ContactResult hertz_mindlin(const ContactKinematics& contact, const PairConstants& pair,
-                                   const Vec3& tangential_displacement, double dt_s) {
+[[gnu::always_inline]] inline ContactResult hertz_mindlin(const ContactKinematics& contact,
+                                                          const PairConstants& pair,
+                                                          const Vec3& tangential_displacement,
+                                                          double dt_s) {
   ContactResult out;
   const Vec3& n = contact.normal;
   const double overlap = contact.overlap;

@@ -25,7 +25,9 @@ struct Wall {
 };
 
 // Where a sphere touches a wall: overlap (> 0 in contact) and the unit normal
-// from the wall towards the sphere's centre.
+// from the wall towards the sphere's centre. Apart (overlap <= 0), the value is
+// minus the gap for a plane; for a cylinder only its sign is meaningful, and
+// the normal is left zero when the sphere is clear of the wall.
 struct WallTouch {
   double overlap = 0.0;
   Vec3 normal;
@@ -39,7 +41,12 @@ inline WallTouch touch(const Wall& wall, const Vec3& center, double radius) {
   // Inside of a vertical cylinder: the wall is at distance R - rho from the centre.
   double dx = center.x - wall.point.x;
   double dy = center.y - wall.point.y;
-  double rho = std::sqrt(dx * dx + dy * dy);
+  double rho2 = dx * dx + dy * dy;
+  // Clear of the wall (rho <= R - r): no contact, and no square root to take.
+  double clearance = wall.radius - radius;
+  if (clearance > 0.0 && rho2 <= clearance * clearance)
+    return {-clearance, {}};
+  double rho = std::sqrt(rho2);
   Vec3 inward = rho > 0.0 ? Vec3{-dx / rho, -dy / rho, 0.0} : Vec3{1.0, 0.0, 0.0};
   return {radius - (wall.radius - rho), inward};
 }

@@ -256,23 +256,31 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
     }
   };
 
-  // Two passes (count, then fill) keep the CSR layout independent of threads.
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    search(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++count; });
-    row_start_[i + 1] = count;
+  // One search per particle: each chunk of kChunk consecutive rows is found
+  // into its own buffer, and the buffers are laid end to end in chunk order,
+  // so the CSR layout is the same for any thread count.
+  constexpr std::size_t kChunk = 256;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  if (chunk_partners_.size() < chunks)
+    chunk_partners_.resize(chunks);
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMinParticles)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::vector<std::uint32_t>& found = chunk_partners_[c];
+    found.clear();
+    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
+      const std::size_t first = found.size();
+      search(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { found.push_back(j); });
+      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
+      row_start_[i + 1] = static_cast<std::uint32_t>(found.size() - first);
+    }
   }
   std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
   partner_.resize(row_start_[n]);
+  for (std::size_t c = 0; c < chunks; ++c)
+    std::copy(chunk_partners_[c].begin(), chunk_partners_[c].end(),
+              partner_.begin() + row_start_[c * kChunk]);
   tangential.assign(partner_.size(), Vec3{});
   conductance.assign(partner_.size(), 0.0);
-#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t p = row_start_[i];
-    search(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { partner_[p++] = j; });
-    std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
-  }
 
   // Carry the contact state over: an old pair sat in the row of i or of j (in
   // their old indices); from j's row its spring is seen from the other side

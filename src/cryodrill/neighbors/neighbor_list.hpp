@@ -96,6 +96,8 @@ class NeighborList {
   std::vector<std::uint32_t> selected_start_;  // slabs+1, into selected_rows_
   std::vector<std::uint32_t> selected_rows_;   // first particles, in slab order
   std::size_t selected_pairs_ = 0;
+  // Scratch of build(): the partners found for each chunk of rows.
+  std::vector<std::vector<std::uint32_t>> chunk_partners_;
 };
 
 template <class Visit>

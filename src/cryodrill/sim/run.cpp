@@ -618,8 +618,8 @@ RunReport run_directory(const Scenario& scenario, const RunOptions& options,
   json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim.stage_seconds()[k];
-  // The tool's contacts are inside "contacts"; the rod and the output are
-  // timed by the drivers. Clocks are not part of a checkpoint: after a
+  // "mesh" is the tool's contacts; the rod and the output are timed by the
+  // drivers. Clocks are not part of a checkpoint: after a
   // resume, every figure covers the last session only.
   stages["tool_rod"] = drilling ? drilling->rod_seconds() : 0.0;
   stages["output"] = output_seconds + (drilling ? drilling->output_seconds() : 0.0);

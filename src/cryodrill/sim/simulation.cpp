@@ -114,10 +114,7 @@ void Simulation::step() {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kNeighbors)]);
     update_neighbors();
   }
-  {
-    StageTimer t(stage_seconds_[static_cast<int>(Stage::kContacts)]);
-    compute_contacts();
-  }
+  compute_contacts();  // times itself: kContacts and kMesh
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kKick)]);
     kick(0.5 * dt);
@@ -376,7 +373,8 @@ void Simulation::update_neighbors() {
 }
 
 void Simulation::rebuild_neighbors() {
-  if (particles_.size() < kReorderMinParticles) {
+  if (particles_.size() < kReorderMinParticles ||
+      neighbors_.build_count() % kReorderEveryBuilds != 0) {
     neighbors_.build(particles_, skin_);
     refresh_moving_index();
     return;
@@ -514,10 +512,15 @@ void Simulation::compute_contacts() {
     }
   };
 
-#pragma omp parallel if (active_count_ >= kParallelMinParticles)
+  // Three parallel passes, so that the tool's part is timed on its own; each
+  // particle sums gravity, its walls, the tool and its pairs in that order.
+  const bool parallel = active_count_ >= kParallelMinParticles;
+  double& contact_seconds = stage_seconds_[static_cast<int>(Stage::kContacts)];
   {
+    StageTimer t(contact_seconds);
     // Accumulators start from gravity, then each particle adds its wall
     // contacts (each particle writes only itself).
+#pragma omp parallel if (parallel)
     for_each_moving([&](std::size_t i) {
       p.force[i] = p.mass[i] * gravity_;
       p.torque[i] = Vec3{};
@@ -550,16 +553,23 @@ void Simulation::compute_contacts() {
         p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
       }
     });
+  }
 
-    // Particle-tool contacts, after the walls (each particle writes only itself).
-    if (tool_frame) {
-      for_each_moving([&](std::size_t i) {
-        add_tool_contacts(i, *tool_frame, tool_scratch_[omp_get_thread_num()]);
-      });
-    }
+  // Particle-tool contacts, after the walls (each particle writes only itself).
+  if (tool_frame) {
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kMesh)]);
+#pragma omp parallel if (parallel)
+    for_each_moving([&](std::size_t i) {
+      add_tool_contacts(i, *tool_frame, tool_scratch_[omp_get_thread_num()]);
+    });
+    sum_tool_reaction();
+  }
 
-    // Particle-particle contacts, each pair once (even slabs, then odd slabs):
-    // every pair while all move, else the pairs with a moving particle.
+  // Particle-particle contacts, each pair once (even slabs, then odd slabs):
+  // every pair while all move, else the pairs with a moving particle.
+  StageTimer t(contact_seconds);
+#pragma omp parallel if (parallel)
+  {
     if (all_moving_) {
       neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
         pair_contact(i, j, pair, std::true_type{});
@@ -573,17 +583,23 @@ void Simulation::compute_contacts() {
   }
 
   evaluated_pairs_ = all_moving_ ? neighbors_.pair_count() : neighbors_.selected_pair_count();
-  if (tool_)
-    sum_tool_reaction();
 }
 
 void Simulation::sum_tool_reaction() {
-  // The tool's reaction, summed in particle order.
+  // The tool's reaction, summed in particle order over the moving particles
+  // (a still one's reaction is zero).
   tool_force_ = Vec3{};
   tool_torque_ = Vec3{};
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
+  auto add = [&](std::size_t i) {
     tool_force_ += tool_reaction_force_[i];
     tool_torque_ += tool_reaction_torque_[i];
+  };
+  if (all_moving_) {
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      add(i);
+  } else {
+    for (std::uint32_t i : moving_index_)
+      add(i);
   }
 }
 

@@ -5,8 +5,9 @@
 //
 //   kKickDrift   v += dt/2 F/m, omega += dt/2 T/I, x += dt v          (integrator)
 //   kNeighbors   rebuild the pair list if a particle moved > skin/2
-//   kContacts    zero F, T; gravity; wall contacts; tool contacts;     (accumulators)
-//                pair contacts; the tool's reaction
+//   kContacts    zero F, T; gravity; wall contacts; pair contacts      (accumulators)
+//   kMesh        (between the walls and the pairs) tool contacts: the
+//                mesh search, the contact law, the tool's reaction
 //   kKick        v += dt/2 F/m, omega += dt/2 T/I                      (integrator)
 //   kHeat        every N steps: contact heat flows, then T += dt_th Q/(m c(T))
 //   kDomain      (bookkeeping, at both ends of the step) which particles the
@@ -70,11 +71,11 @@ struct Diagnostics {
   std::uint64_t contacts = 0;   // particle-particle, -wall and -tool (in slots) contacts
 };
 
-enum class Stage { kKickDrift, kNeighbors, kContacts, kKick, kHeat, kDomain, kCount };
+enum class Stage { kKickDrift, kNeighbors, kContacts, kMesh, kKick, kHeat, kDomain, kCount };
 
-// "kick_drift", "neighbors", "contacts", "kick", "heat", "domain": for reports.
+// "kick_drift", "neighbors", "contacts", "mesh", "kick", "heat", "domain": for reports.
 inline const char* stage_name(Stage stage) {
-  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts",
+  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts", "mesh",
                                     "kick",       "heat",      "domain"};
   return kNames[static_cast<int>(stage)];
 }
@@ -139,7 +140,8 @@ class Simulation {
 
   const MaterialTable& materials() const { return materials_; }
   // The particle store. Beds of kReorderMinParticles or more are sorted in
-  // space at every neighbour rebuild, so indices change: use ParticleStore::id.
+  // space at every kReorderEveryBuilds-th neighbour rebuild, so indices
+  // change: use ParticleStore::id.
   const ParticleStore& particles() const { return particles_; }
   ParticleStore& mutable_particles() { return particles_; }
   const std::vector<Wall>& walls() const { return walls_; }
@@ -341,6 +343,11 @@ double rayleigh_time(double radius_m, double density_kg_m3, double shear_modulus
 constexpr double kThermalFraction = 0.01;
 // Below this many particles the store is never reordered (nothing to gain).
 constexpr std::size_t kReorderMinParticles = 2048;
+// The store is sorted in space at the first neighbour build and then at every
+// this many: a bed barely changes its order between two rebuilds, and near a
+// fast tool the list is rebuilt every few tens of steps, where sorting and
+// permuting every particle's state each time would cost more than the list.
+constexpr std::uint64_t kReorderEveryBuilds = 16;
 constexpr int kMaxThermalEvery = 1000;
 
 }  // namespace cryodrill

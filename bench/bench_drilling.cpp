@@ -1,0 +1,179 @@
+// bench_drilling: the step of a drilling run, with the tool in the soil,
+// timed for several thread counts.
+//
+// Loads a drilling scenario (the built-in demo unless --scenario names one;
+// --set overrides keys as `cryodrill run --set` does), prepares or reuses its
+// cached sample, drills with every thread until `--warm-fraction` of the feed
+// is done, and keeps that state. Then, for each thread count, it builds the
+// run afresh, restores the state (as `cryodrill resume` does) and times
+// `--steps` steps. The final state hash must be the same for every thread
+// count: the program exits non-zero when it is not.
+//
+// Particle-steps per second count every particle, moving or not; `moving`
+// gives the share the integrators moved at the end. Every result line is
+// `name key=value ...`, so that a script can grep it:
+//   run threads=2 steps=2000 wall_s=... particle_steps_per_s=...
+//   stages threads=2 kick_drift_pct=... mesh_pct=... tool_rod_pct=...
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/sample/sample_cache.hpp"
+#include "cryodrill/scenario/demo_scenario.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+
+namespace cryodrill {
+namespace {
+
+struct Options {
+  std::filesystem::path scenario;  // empty: the built-in demo
+  std::vector<std::string> overrides;
+  double warm_fraction = 0.5;
+  int steps = 2000;
+  std::vector<int> threads_list = {1, 2};
+};
+
+void print_usage() {
+  fmt::print(
+      "usage: bench_drilling [--scenario FILE] [--set KEY=VALUE]... [--warm-fraction F]\n"
+      "                      [--steps N] [--threads-list 1,2,...]\n");
+}
+
+// Returns no options when --help was asked for; throws on a bad option.
+std::optional<Options> parse_options(int argc, char** argv) {
+  Options options;
+  const bool run =
+      bench::parse_key_values(argc, argv, [&](std::string_view key, const std::string& value) {
+        if (key == "--scenario")
+          options.scenario = value;
+        else if (key == "--set")
+          options.overrides.push_back(value);
+        else if (key == "--warm-fraction")
+          options.warm_fraction = bench::parse_positive_double(key, value);
+        else if (key == "--steps")
+          options.steps = bench::parse_int(key, value, 1);
+        else if (key == "--threads-list")
+          options.threads_list = bench::parse_threads_list(key, value);
+        else
+          return false;
+        return true;
+      });
+  if (!run)
+    return std::nullopt;
+  if (options.warm_fraction > 1.0)
+    throw std::invalid_argument("--warm-fraction must be at most 1");
+  return options;
+}
+
+// The drilling state after the warm-up: the simulation's and the run's own.
+struct WarmState {
+  SimulationSnapshot simulation;
+  std::string run;
+};
+
+struct TimedRun {
+  int threads = 0;
+  double particle_steps_per_s = 0.0;
+  std::uint64_t hash = 0;
+};
+
+TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Options& options,
+                    int threads) {
+  omp_set_num_threads(threads);
+  DrillingRun run = build_drilling_run(scenario);
+  run.mutable_simulation().restore(warm.simulation);
+  run.restore_state(warm.run, {});
+  const Simulation& sim = run.simulation();
+
+  const auto stages_before = sim.stage_seconds();
+  const double rod_before = run.rod_seconds();
+  const std::uint64_t builds_before = sim.neighbors().build_count();
+  const double start = omp_get_wtime();
+  for (int s = 0; s < options.steps; ++s)
+    run.step();
+  const double wall_s = omp_get_wtime() - start;
+
+  const double n = static_cast<double>(sim.particles().size());
+  const TimedRun timed{threads, n * options.steps / wall_s, sim.state_hash()};
+  fmt::print(
+      "run threads={} steps={} wall_s={:.3f} particle_steps_per_s={:.4e} ms_per_step={:.3f} "
+      "particles={} moving={:.3f} depth_m={:.5f} pairs={} evaluated_pairs={} rebuilds={} "
+      "thermal_every={}\n",
+      threads, options.steps, wall_s, timed.particle_steps_per_s, 1e3 * wall_s / options.steps,
+      sim.particles().size(), static_cast<double>(sim.active_particles()) / n, run.state().depth_m,
+      sim.neighbors().pair_count(), sim.evaluated_pairs(),
+      sim.neighbors().build_count() - builds_before, sim.thermal_every());
+  // The rod's step is outside the engine's stages: take it out of "other".
+  std::string stages = bench::stage_line(threads, stages_before, sim.stage_seconds(), wall_s);
+  const double rod_s = run.rod_seconds() - rod_before;
+  stages.pop_back();  // the newline
+  fmt::print("{} tool_rod_pct={:.1f} (inside other)\n", stages, 100.0 * rod_s / wall_s);
+  fmt::print("hash threads={} state_hash={:016x}\n", threads, timed.hash);
+  std::fflush(stdout);
+  return timed;
+}
+
+int run(const Options& options) {
+  fmt::print("config scenario={} warm_fraction={} steps={} max_threads={} procs={}\n",
+             options.scenario.empty() ? "demo" : options.scenario.string(), options.warm_fraction,
+             options.steps, omp_get_max_threads(), omp_get_num_procs());
+  for (const std::string& o : options.overrides)
+    fmt::print("config set {}\n", o);
+  const Scenario loaded =
+      options.scenario.empty()
+          ? load_scenario_string(demo_scenario_toml(), "demo", std::filesystem::current_path(),
+                                 options.overrides)
+          : load_scenario_file(options.scenario, options.overrides);
+  if (!loaded.tool)
+    throw std::runtime_error("the scenario has no [tool]: bench_drilling needs a drilling run");
+  const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cout);
+
+  // The warm-up with every thread: drill to the requested share of the feed,
+  // then on to a heat update (where a checkpoint would be taken).
+  const int max_threads = omp_get_max_threads();
+  WarmState warm;
+  {
+    DrillingRun run = build_drilling_run(scenario);
+    const double start = omp_get_wtime();
+    run.run_until(options.warm_fraction * run.feed_end_s());
+    while (!run.at_heat_update())
+      run.step();
+    warm = {run.simulation().snapshot(), run.state_text()};
+    const ToolBody& tool = *run.simulation().tool();
+    const auto& cells = tool.grid().cells();
+    fmt::print("tool triangles={} grid_cells={}x{}x{} cell_size_m={:.3e}\n",
+               tool.grid().triangle_count(), cells[0], cells[1], cells[2], tool.grid().cell_size());
+    fmt::print("warm steps={} wall_s={:.1f} run_time_s={:.4f} depth_m={:.5f} particles={}\n",
+               run.simulation().step_count(), omp_get_wtime() - start, run.time(),
+               run.state().depth_m, run.simulation().particles().size());
+  }
+
+  std::vector<TimedRun> runs;
+  for (int threads : options.threads_list)
+    runs.push_back(time_steps(scenario, warm, options, threads));
+  omp_set_num_threads(max_threads);
+
+  bool equal = true;
+  for (const TimedRun& r : runs)
+    equal = equal && r.hash == runs.front().hash;
+  return bench::finish(options.threads_list, equal);
+}
+
+}  // namespace
+}  // namespace cryodrill
+
+int main(int argc, char** argv) {
+  return cryodrill::bench::bench_main(argc, argv, cryodrill::parse_options, cryodrill::print_usage,
+                                      cryodrill::run);
+}
