@@ -248,7 +248,10 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   // Settle in the container, the piston parked above.
   std::vector<Wall> walls = container_walls(sample, materials);
   walls.push_back(piston_wall(sample, materials, highest_top(store) + kPistonPark * largest));
-  const SimulationConfig config = simulation_config(scenario);
+  // Sleeping is an acceleration of drilling runs: the preparation moves every
+  // particle (and the sample cache's hash leaves [simulation.sleep] out).
+  SimulationConfig config = simulation_config(scenario);
+  config.sleep = SleepSettings{};
   Simulation sim(materials, std::move(store), walls, config);
   report.time_step_s = sim.time_step();
   report.threads = omp_get_max_threads();

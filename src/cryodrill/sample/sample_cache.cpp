@@ -23,12 +23,13 @@ std::filesystem::path default_sample_cache() {
 
 std::uint64_t sample_preparation_hash(const Scenario& scenario) {
   // Only what the preparation reads: drop the drill, the outputs, the run's
-  // threads and time scale, and the source's name.
+  // threads, time scale and sleeping, and the source's name.
   Scenario shaping = scenario;
   shaping.tool.reset();
   shaping.output = OutputSettings{};
   shaping.simulation.threads = 0;
   shaping.simulation.time_scale = 1.0;
+  shaping.simulation.sleep = SleepSettings{};
   shaping.simulation.duration_s = SimulationSettings{}.duration_s;
   shaping.source = "sample";
   // The preparation is isothermal: conductivities and heat capacities do not

@@ -18,8 +18,8 @@ std::filesystem::path default_sample_cache();
 
 // The hash of what shapes the prepared sample: the scenario's [sample],
 // materials (not their conductivity or heat capacity), interactions and
-// [simulation] (time step, gravity, skin; not the threads or the time scale),
-// written as resolved TOML.
+// [simulation] (time step, gravity, skin; not the threads, the time scale or
+// the sleeping), written as resolved TOML.
 std::uint64_t sample_preparation_hash(const Scenario& scenario);
 
 // For a scenario with a [sample] to prepare: prepares it into
