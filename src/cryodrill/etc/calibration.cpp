@@ -102,6 +102,12 @@ std::vector<double> run_tests(const std::vector<FactorValues>& points, const Vir
         const std::vector<double> values = test(list[g].first.first, list[g].first.second, ks);
         for (std::size_t k = 0; k < ks.size(); ++k)
           etc[list[g].second[k]] = values.at(k);
+      } catch (const std::exception& e) {
+        // Name the packing: a design of 15 points fails on one.
+        failures[g] = std::make_exception_ptr(std::runtime_error(
+            fmt::format("the virtual test of the packing with shear modulus {:.4g} Pa and "
+                        "diameter {:.4g} m: {}",
+                        list[g].first.first, list[g].first.second, e.what())));
       } catch (...) {
         failures[g] = std::current_exception();
       }
