@@ -1,6 +1,6 @@
 // The paper's seven cases under scenarios/paper/ load (what `cryodrill check`
 // does first) and carry the paper's values: Table 2's feeds, Table 3's
-// particle properties, section 5's vacuum changes.
+// particle properties, section 5's vacuum changes, and the speed settings.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -50,6 +50,9 @@ TEST(PaperScenarios, LoadWithThePapersValues) {
     else
       EXPECT_EQ(d.rod.convection_w_m2k, 25.0);
     EXPECT_EQ(d.measurement_elements, (std::vector<std::size_t>{1, 5, 13, 20}));
+    // The accelerations docs/speed.md chose from the reduced case.
+    EXPECT_EQ(s.simulation.time_scale, 3.0);
+    EXPECT_TRUE(s.simulation.sleep.enabled);
 
     // And `cryodrill check` says ok.
     const test::CliResult check = test::cli("check " + path);
