@@ -13,7 +13,8 @@
 // gives the share the integrators moved at the end. Every result line is
 // `name key=value ...`, so that a script can grep it:
 //   run threads=2 steps=2000 wall_s=... particle_steps_per_s=...
-//   stages threads=2 kick_drift_pct=... mesh_pct=... tool_rod_pct=...
+//   stages threads=2 kick_drift_pct=... mesh_pct=... other_pct=... tool_rod_pct=...
+// (the rod's step is outside the engine's stages: tool_rod is a part of other).
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -114,11 +115,11 @@ TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Optio
       sim.particles().size(), static_cast<double>(sim.active_particles()) / n, run.state().depth_m,
       sim.neighbors().pair_count(), sim.evaluated_pairs(),
       sim.neighbors().build_count() - builds_before, sim.thermal_every());
-  // The rod's step is outside the engine's stages: take it out of "other".
+  // The rod's step is outside the engine's stages: tool_rod is a part of other.
   std::string stages = bench::stage_line(threads, stages_before, sim.stage_seconds(), wall_s);
   const double rod_s = run.rod_seconds() - rod_before;
   stages.pop_back();  // the newline
-  fmt::print("{} tool_rod_pct={:.1f} (inside other)\n", stages, 100.0 * rod_s / wall_s);
+  fmt::print("{} tool_rod_pct={:.1f}\n", stages, 100.0 * rod_s / wall_s);
   fmt::print("hash threads={} state_hash={:016x}\n", threads, timed.hash);
   std::fflush(stdout);
   return timed;
