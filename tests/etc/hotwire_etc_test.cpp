@@ -54,6 +54,27 @@ TEST(HotWireEtc, AgreesWithSteadyOnTheSamePacking) {
   EXPECT_DOUBLE_EQ(hot.coordination_number, steady.coordination_number);
 }
 
+TEST(HotWireEtc, RattlerInTheSourceIsLeftOut) {
+  // A sphere that touches nothing, within the wire's radius: heated, it would
+  // warm without bound (a rise linear in t, not in ln t) and drag the fitted
+  // ETC down without end. It is left out of the source, and the ETC is the
+  // lattice's own, within the same 1 % as above.
+  test::CubicLattice lattice = cubic_lattice(wide_lattice());
+  const double s = lattice.spacing_m;
+  const double edge = lattice.particles.radius[0] - lattice.wall_overlap_m;
+  const Vec3 cell_centre = {0.5 * lattice.width_x_m + 0.5 * s, 0.5 * lattice.width_y_m + 0.5 * s,
+                            edge + 0.5 * s};  // s / sqrt(2) from the middle column
+  lattice.particles.add(lattice.materials, 0, 0.2 * lattice.particles.radius[0], cell_centre,
+                        lattice.particles.temperature[0]);
+  const Simulation sim = lattice.simulation();
+  HotWireOptions options;
+  options.source_radius_m = 0.75 * s;  // the middle column and the rattler
+  const EtcResult hot = hotwire_etc(sim, options);
+  EXPECT_EQ(hot.source_particles, 3u);
+  EXPECT_EQ(hot.source_isolated, 1u);
+  EXPECT_TRUE(near_relative(hot.etc_w_mk, steady_etc(sim).etc_w_mk, 0.01)) << hot.etc_w_mk;
+}
+
 TEST(HotWireEtc, LinearInParticleConductivity) {
   // Every conductance scales with the particle k (no plate enters the hot
   // wire): the rise curve scales in time and amplitude, and the fit with it.

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +49,24 @@ struct ConductanceNetwork {
 // step); wall contacts are evaluated for the walls in `walls` only (the
 // others count as adiabatic), whether or not they carry a temperature.
 ConductanceNetwork conductance_network(const Simulation& sim, const std::vector<int>& walls);
+
+// Union-find over the particles: join(i, j) for each contact, then find(i)
+// names the cluster of particles that chains of contacts link to i.
+class ParticleClusters {
+ public:
+  explicit ParticleClusters(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), std::size_t{0});
+  }
+  std::size_t find(std::size_t i) {
+    while (parent_[i] != i)
+      i = parent_[i] = parent_[parent_[i]];
+    return i;
+  }
+  void join(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
+
+ private:
+  std::vector<std::size_t> parent_;
+};
 
 // The two plates of a steady test: the only two plane walls that carry a
 // temperature, parallel and facing each other.

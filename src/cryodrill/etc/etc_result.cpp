@@ -42,12 +42,12 @@ std::string etc_summary(const EtcResult& r) {
         r.bulk_etc_w_mk, r.slab_etc_w_mk.size());
   else
     s += fmt::format(
-        "  line source {:.4g} W/m on {} particles within {:.4g} m of the axis; lateral radius "
-        "{:.4g} m\n"
+        "  line source {:.4g} W/m on {} particles within {:.4g} m of the axis ({} left out, "
+        "outside the contact network); lateral radius {:.4g} m\n"
         "  fit of the rise against ln t over {:.4g} to {:.4g} s: slope {:.4g} K, R2 {:.6f}, {} "
         "points\n",
-        r.line_power_w_m, r.source_particles, r.source_radius_m, r.lateral_radius_m,
-        r.window_start_s, r.window_end_s, r.slope_k, r.fit_r2, r.fit_points);
+        r.line_power_w_m, r.source_particles, r.source_radius_m, r.source_isolated,
+        r.lateral_radius_m, r.window_start_s, r.window_end_s, r.slope_k, r.fit_r2, r.fit_points);
   return s;
 }
 
@@ -75,6 +75,7 @@ std::string etc_result_json(const EtcResult& r) {
   } else {
     j["line_power_w_m"] = r.line_power_w_m;
     j["source_particles"] = r.source_particles;
+    j["source_isolated"] = r.source_isolated;
     j["source_radius_m"] = r.source_radius_m;
     j["lateral_radius_m"] = r.lateral_radius_m;
     j["window_start_s"] = r.window_start_s;

@@ -39,6 +39,7 @@ struct EtcResult {
   // Hot wire: line power, source particles, fit window and its slope.
   double line_power_w_m = 0.0;
   std::size_t source_particles = 0;
+  std::size_t source_isolated = 0;  // within the radius but outside the network's largest cluster
   double source_radius_m = 0.0;
   double lateral_radius_m = 0.0;
   double window_start_s = 0.0;

@@ -166,23 +166,41 @@ EtcResult hotwire_etc(const Simulation& sim, const HotWireOptions& options, HotW
         section.lateral_radius_m, std::sqrt(2.0 * options.end_fourier * options.start_factor),
         read_radius));
 
-  // The source particles and their equal shares of q' x length.
-  std::vector<std::uint32_t> source;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p.position[i].x - section.center.x, dy = p.position[i].y - section.center.y;
-    if (dx * dx + dy * dy <= source_radius * source_radius)
-      source.push_back(static_cast<std::uint32_t>(i));
-  }
-  if (source.empty())
-    throw std::invalid_argument(
-        fmt::format("no particle centre lies within the hot wire's radius {:.4g} m of the axis "
-                    "(x {:.4g}, y {:.4g} m): give a larger --source-radius",
-                    source_radius, section.center.x, section.center.y));
   const double power = options.line_power_w_m * length;
 
   // The network (every wall adiabatic), the heat capacities and the affine
   // estimate of the radial ETC, (1/V) sum H (l_x^2 + l_y^2)/2, to start the window.
   const ConductanceNetwork network = conductance_network(sim, {});
+
+  // The source: the particles with centres within the wire's radius of the
+  // axis that belong to the largest cluster of the contact network. A heated
+  // rattler, or a small cluster that touches nothing else, could not pass its
+  // heat on and would warm without bound.
+  ParticleClusters clusters(n);
+  for (const NetworkContact& c : network.contacts)
+    clusters.join(c.i, c.j);
+  std::vector<std::size_t> cluster_size(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    ++cluster_size[clusters.find(i)];
+  const std::size_t main_cluster = static_cast<std::size_t>(
+      std::max_element(cluster_size.begin(), cluster_size.end()) - cluster_size.begin());
+  std::vector<std::uint32_t> source;
+  std::size_t isolated = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.position[i].x - section.center.x, dy = p.position[i].y - section.center.y;
+    if (dx * dx + dy * dy > source_radius * source_radius)
+      continue;
+    if (clusters.find(i) == main_cluster)
+      source.push_back(static_cast<std::uint32_t>(i));
+    else
+      ++isolated;
+  }
+  if (source.empty())
+    throw std::invalid_argument(fmt::format(
+        "no particle of the contact network has its centre within the hot wire's radius {:.4g} m "
+        "of the axis (x {:.4g}, y {:.4g} m; {} there touch nothing of it): give a larger "
+        "--source-radius",
+        source_radius, section.center.x, section.center.y, isolated));
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * network.contacts.size());
   std::vector<double> conductance_sum(n, 0.0);
@@ -299,6 +317,7 @@ EtcResult hotwire_etc(const Simulation& sim, const HotWireOptions& options, HotW
   r.length_m = length;
   r.line_power_w_m = line_power;
   r.source_particles = source.size();
+  r.source_isolated = isolated;
   r.source_radius_m = source_radius;
   r.lateral_radius_m = section.lateral_radius_m;
   r.window_start_s = t_a;

@@ -13,21 +13,6 @@ namespace cryodrill {
 
 namespace {
 
-// Union-find over the particles, joined by their contacts.
-class Components {
- public:
-  explicit Components(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  std::size_t find(std::size_t i) {
-    while (parent_[i] != i)
-      i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void join(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
-
- private:
-  std::vector<std::size_t> parent_;
-};
-
 // Least-squares slope of y against x; NaN unless the x span at least `min_span`.
 double fitted_slope(const std::vector<double>& x, const std::vector<double>& y, double min_span) {
   const std::size_t n = x.size();
@@ -55,7 +40,7 @@ SteadyEtcSetup steady_etc_setup(const Simulation& sim) {
   // Clusters of contacts; a cluster conducts when it touches a plate, and the
   // test needs one that touches both.
   const std::size_t n = sim.particles().size();
-  Components components(n);
+  ParticleClusters components(n);
   for (const NetworkContact& c : setup.network.contacts)
     components.join(c.i, c.j);
   std::vector<bool> touches_hot(n, false), touches_cold(n, false);
