@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <utility>
 
@@ -54,6 +55,59 @@ TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
   ASSERT_GT(mixed, 20u);  // the test covers small-large pairs
   EXPECT_GT(list.slab_count(), 2);
   EXPECT_EQ(listed, expected);
+}
+
+TEST(NeighborList, RebuildAfterAFewMovedIsTheFullBuildRowForRow) {
+  // A fifth of the mixed bed moves, some far (across slabs and size-level
+  // cells), the rest stays put: the rebuild that keeps the old pairs of two
+  // unmoved spheres (at most half moved) must give exactly the list a fresh
+  // full build gives, and the pairs brute force finds. The carried spring of
+  // an unmoved pair survives.
+  const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
+  ParticleStore p = mixed_bed(materials);
+  const double skin = 0.2e-3;
+  NeighborList kept;
+  kept.build(p, skin);
+  const NeighborList::Snapshot before = kept.snapshot();
+  // A spring on one pair of two unmoved spheres (both have indices not
+  // divisible by 5, so neither moves below).
+  std::uint32_t spring_i = 0, spring_j = 0;
+  for (std::uint32_t i = 1; i < p.size() && spring_j == 0; ++i)
+    for (std::uint32_t q = before.row_start[i]; q < before.row_start[i + 1]; ++q)
+      if (i % 5 != 0 && before.partner[q] % 5 != 0) {
+        kept.tangential[q] = {1e-7, 0.0, 0.0};
+        spring_i = i;
+        spring_j = before.partner[q];
+        break;
+      }
+  ASSERT_NE(spring_j, 0u);
+  for (std::uint32_t i = 0; i < p.size(); i += 5)
+    p.position[i] +=
+        Vec3{(i % 3 == 0 ? 2.0 : 0.3) * skin, -0.2 * skin, (i % 7 == 0 ? 3.0e-3 : 0.0)};
+  kept.build(p, skin);
+  NeighborList fresh;
+  fresh.build(p, skin);
+
+  const NeighborList::Snapshot a = kept.snapshot(), b = fresh.snapshot();
+  EXPECT_EQ(a.row_start, b.row_start);
+  EXPECT_EQ(a.partner, b.partner);
+  EXPECT_EQ(a.slab_start, b.slab_start);
+  EXPECT_EQ(a.slab_particles, b.slab_particles);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> expected, listed;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      if (norm2(p.position[i] - p.position[j]) < reach * reach)
+        expected.insert({i, j});
+    }
+  kept.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+    listed.insert({std::min(i, j), std::max(i, j)});
+    if ((i == spring_i && j == spring_j) || (i == spring_j && j == spring_i)) {
+      EXPECT_EQ(std::abs(kept.tangential[pair].x), 1e-7);
+    }
+  });
+  EXPECT_EQ(listed, expected);
+  EXPECT_NE(a.partner, before.partner);  // the moves changed the list
 }
 
 TEST(NeighborList, RebuildIsRequestedAfterHalfTheSkin) {

@@ -11,6 +11,12 @@ namespace cryodrill {
 
 namespace {
 
+// Rows per chunk of the parallel search (each chunk fills its own buffer).
+constexpr std::size_t kChunk = 256;
+// A build is incremental while at most 1/kIncrementalDivisor of the particles
+// moved since the last one; beyond that a full search costs less.
+constexpr std::size_t kIncrementalDivisor = 2;
+
 double coordinate(const Vec3& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
 }
@@ -159,6 +165,21 @@ void NeighborList::select(std::span<const std::uint8_t> flagged) {
 void NeighborList::build(const ParticleStore& particles, double skin_m,
                          const std::vector<std::uint32_t>* previous_index) {
   const std::size_t n = particles.size();
+  // Which particles moved since the last build. Pairs of two that did not are
+  // still exactly the old list's, so when few moved (and none was renumbered)
+  // only the moved ones are searched around.
+  std::vector<std::uint8_t> moved;
+  std::size_t moved_count = n;
+  if (previous_index == nullptr && skin_m == skin_ && row_start_.size() == n + 1 &&
+      position_at_build_.size() == n) {
+    moved.resize(n);
+    moved_count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      moved[i] = particles.position[i] == position_at_build_[i] ? 0 : 1;
+      moved_count += moved[i];
+    }
+  }
+  const bool incremental = moved_count <= n / kIncrementalDivisor;
   skin_ = skin_m;
   ++build_count_;
   position_at_build_ = particles.position;
@@ -229,7 +250,11 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   // Pair search: j joins i's row when it comes after i (in a later slab, or
   // in the same slab with a larger index) and the gap is below the skin.
   const std::vector<LevelGrid> grids = build_level_grids(particles, skin_);
-  auto search = [&](std::uint32_t i, auto&& emit) {
+  auto owns = [&](std::uint32_t i, std::uint32_t j) {
+    return slab_of[i] < slab_of[j] || (slab_of[i] == slab_of[j] && i < j);
+  };
+  // visit(j) for every other particle j whose gap to i is below the skin.
+  auto for_each_near = [&](std::uint32_t i, auto&& visit) {
     const Vec3& xi = particles.position[i];
     const double ri = particles.radius[i];
     for (const LevelGrid& g : grids) {
@@ -246,39 +271,97 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
             const std::size_t c = (static_cast<std::size_t>(cz) * g.dims[1] + cy) * g.dims[0] + cx;
             for (std::uint32_t k = g.cell_start[c]; k < g.cell_start[c + 1]; ++k) {
               const std::uint32_t j = g.members[k];
-              if (slab_of[j] < slab_of[i] || (slab_of[j] == slab_of[i] && j <= i))
+              if (j == i)
                 continue;
               const double reach = ri + particles.radius[j] + skin_;
               if (norm2(xi - particles.position[j]) < reach * reach)
-                emit(j);
+                visit(j);
             }
           }
     }
   };
 
-  // One search per particle: each chunk of kChunk consecutive rows is found
-  // into its own buffer, and the buffers are laid end to end in chunk order,
-  // so the CSR layout is the same for any thread count.
-  constexpr std::size_t kChunk = 256;
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  if (chunk_partners_.size() < chunks)
-    chunk_partners_.resize(chunks);
+  if (incremental) {
+    // The pairs as (first, second), per chunk: the old list's pairs of two
+    // unmoved particles (their first particle taken afresh, since the slabs
+    // are), then the pairs around each moved particle (a pair of two moved
+    // ones from its first particle's search only). Every pair is found once.
+    std::vector<std::uint32_t> moved_list;
+    moved_list.reserve(moved_count);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (moved[i] != 0)
+        moved_list.push_back(i);
+    const std::size_t old_chunks = (n + kChunk - 1) / kChunk;
+    const std::size_t chunks = old_chunks + (moved_list.size() + kChunk - 1) / kChunk;
+    if (chunk_pairs_.size() < chunks)
+      chunk_pairs_.resize(chunks);
 #pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMinParticles)
-  for (std::size_t c = 0; c < chunks; ++c) {
-    std::vector<std::uint32_t>& found = chunk_partners_[c];
-    found.clear();
-    for (std::size_t i = c * kChunk; i < std::min(n, (c + 1) * kChunk); ++i) {
-      const std::size_t first = found.size();
-      search(static_cast<std::uint32_t>(i), [&](std::uint32_t j) { found.push_back(j); });
-      std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
-      row_start_[i + 1] = static_cast<std::uint32_t>(found.size() - first);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& found = chunk_pairs_[c];
+      found.clear();
+      auto add = [&](std::uint32_t a, std::uint32_t b) {
+        found.push_back(owns(a, b) ? std::pair(a, b) : std::pair(b, a));
+      };
+      if (c < old_chunks) {
+        for (std::size_t a = c * kChunk; a < std::min(n, (c + 1) * kChunk); ++a) {
+          if (moved[a] != 0)
+            continue;
+          for (std::uint32_t q = old_row_start[a]; q < old_row_start[a + 1]; ++q)
+            if (moved[old_partner[q]] == 0)
+              add(static_cast<std::uint32_t>(a), old_partner[q]);
+        }
+      } else {
+        const std::size_t begin = (c - old_chunks) * kChunk;
+        for (std::size_t k = begin; k < std::min(moved_list.size(), begin + kChunk); ++k) {
+          const std::uint32_t m = moved_list[k];
+          for_each_near(m, [&](std::uint32_t j) {
+            if (moved[j] == 0 || owns(m, j))
+              add(m, j);
+          });
+        }
+      }
     }
+    // Laid out by first particle, each row sorted.
+    for (std::size_t c = 0; c < chunks; ++c)
+      for (const auto& [first, second] : chunk_pairs_[c])
+        ++row_start_[first + 1];
+    std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
+    partner_.resize(row_start_[n]);
+    std::vector<std::uint32_t> fill(row_start_.begin(), row_start_.end() - 1);
+    for (std::size_t c = 0; c < chunks; ++c)
+      for (const auto& [first, second] : chunk_pairs_[c])
+        partner_[fill[first]++] = second;
+#pragma omp parallel for schedule(dynamic, 256) if (n >= kParallelMinParticles)
+    for (std::size_t i = 0; i < n; ++i)
+      std::sort(partner_.begin() + row_start_[i], partner_.begin() + row_start_[i + 1]);
+  } else {
+    // One search per particle: each chunk of kChunk consecutive rows is
+    // found into its own buffer, and the buffers are laid end to end in
+    // chunk order, so the CSR layout is the same for any thread count.
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    if (chunk_partners_.size() < chunks)
+      chunk_partners_.resize(chunks);
+#pragma omp parallel for schedule(dynamic, 1) if (n >= kParallelMinParticles)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      std::vector<std::uint32_t>& found = chunk_partners_[c];
+      found.clear();
+      for (std::size_t row = c * kChunk; row < std::min(n, (c + 1) * kChunk); ++row) {
+        const auto i = static_cast<std::uint32_t>(row);
+        const std::size_t first = found.size();
+        for_each_near(i, [&](std::uint32_t j) {
+          if (owns(i, j))
+            found.push_back(j);
+        });
+        std::sort(found.begin() + static_cast<std::ptrdiff_t>(first), found.end());
+        row_start_[row + 1] = static_cast<std::uint32_t>(found.size() - first);
+      }
+    }
+    std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
+    partner_.resize(row_start_[n]);
+    for (std::size_t c = 0; c < chunks; ++c)
+      std::copy(chunk_partners_[c].begin(), chunk_partners_[c].end(),
+                partner_.begin() + row_start_[c * kChunk]);
   }
-  std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
-  partner_.resize(row_start_[n]);
-  for (std::size_t c = 0; c < chunks; ++c)
-    std::copy(chunk_partners_[c].begin(), chunk_partners_[c].end(),
-              partner_.begin() + row_start_[c * kChunk]);
   tangential.assign(partner_.size(), Vec3{});
   conductance.assign(partner_.size(), 0.0);
 

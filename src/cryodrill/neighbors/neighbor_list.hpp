@@ -19,6 +19,11 @@
 // - The list is rebuilt when any particle has moved more than half the skin
 //   since the last build; contact state (tangential spring and conductance) is
 //   carried over from the old list pair by pair.
+// - A rebuild where few particles moved (at most half, none renumbered) keeps
+//   the old pairs of two unmoved particles, which are still exact, and
+//   searches only around the moved ones. The list is the same as a full
+//   build's, row for row: only its cost differs (the dynamic domain and
+//   sleeping leave most of a drilled sample still).
 // - A selection (select) restricts a pass to the pairs with at least one
 //   flagged particle: the rows of flagged particles and of unflagged ones with
 //   a flagged partner, in the list's order. The dynamic domain uses it so that
@@ -27,6 +32,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "cryodrill/math/vec3.hpp"
@@ -96,8 +102,10 @@ class NeighborList {
   std::vector<std::uint32_t> selected_start_;  // slabs+1, into selected_rows_
   std::vector<std::uint32_t> selected_rows_;   // first particles, in slab order
   std::size_t selected_pairs_ = 0;
-  // Scratch of build(): the partners found for each chunk of rows.
+  // Scratch of build(): the partners found for each chunk of rows (a full
+  // build), or the (first, second) pairs of each chunk (an incremental one).
   std::vector<std::vector<std::uint32_t>> chunk_partners_;
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> chunk_pairs_;
 };
 
 template <class Visit>
