@@ -32,6 +32,19 @@ ParticleStore mixed_bed(const MaterialTable& materials) {
   return p;
 }
 
+// Brute force: every pair (i < j) whose gap is below the skin.
+std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_within(const ParticleStore& p,
+                                                               double skin) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const double reach = p.radius[i] + p.radius[j] + skin;
+      if (norm2(p.position[i] - p.position[j]) < reach * reach)
+        pairs.insert({i, j});
+    }
+  return pairs;
+}
+
 TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
   const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
   const ParticleStore p = mixed_bed(materials);
@@ -39,16 +52,11 @@ TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
   NeighborList list;
   list.build(p, skin);
 
-  std::set<std::pair<std::uint32_t, std::uint32_t>> expected, listed;
+  const std::set<std::pair<std::uint32_t, std::uint32_t>> expected = pairs_within(p, skin);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   std::size_t mixed = 0;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double reach = p.radius[i] + p.radius[j] + skin;
-      if (norm2(p.position[i] - p.position[j]) < reach * reach) {
-        expected.insert({i, j});
-        mixed += p.radius[i] != p.radius[j];
-      }
-    }
+  for (const auto& [i, j] : expected)
+    mixed += p.radius[i] != p.radius[j];
   list.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t) {
     EXPECT_TRUE(listed.insert({std::min(i, j), std::max(i, j)}).second) << "listed twice";
   });
@@ -93,20 +101,14 @@ TEST(NeighborList, RebuildAfterAFewMovedIsTheFullBuildRowForRow) {
   EXPECT_EQ(a.partner, b.partner);
   EXPECT_EQ(a.slab_start, b.slab_start);
   EXPECT_EQ(a.slab_particles, b.slab_particles);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> expected, listed;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double reach = p.radius[i] + p.radius[j] + skin;
-      if (norm2(p.position[i] - p.position[j]) < reach * reach)
-        expected.insert({i, j});
-    }
+  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   kept.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
     listed.insert({std::min(i, j), std::max(i, j)});
     if ((i == spring_i && j == spring_j) || (i == spring_j && j == spring_i)) {
       EXPECT_EQ(std::abs(kept.tangential[pair].x), 1e-7);
     }
   });
-  EXPECT_EQ(listed, expected);
+  EXPECT_EQ(listed, pairs_within(p, skin));
   EXPECT_NE(a.partner, before.partner);  // the moves changed the list
 }
 
