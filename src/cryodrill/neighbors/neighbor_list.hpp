@@ -20,8 +20,9 @@
 //   since the last build; contact state (tangential spring and conductance) is
 //   carried over from the old list pair by pair.
 // - A rebuild where few particles moved (at most half, none renumbered) keeps
-//   the old pairs of two unmoved particles, which are still exact, and
-//   searches only around the moved ones. The list is the same as a full
+//   the old pairs of two unmoved particles, which are still exact (radii and
+//   the skin do not change between builds), and searches only around the
+//   moved ones. The list is the same as a full
 //   build's, row for row: only its cost differs (the dynamic domain and
 //   sleeping leave most of a drilled sample still).
 // - A selection (select) restricts a pass to the pairs with at least one
