@@ -283,9 +283,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
 
   if (incremental) {
     // The pairs as (first, second), per chunk: the old list's pairs of two
-    // unmoved particles (their first particle taken afresh, since the slabs
-    // are), then the pairs around each moved particle (a pair of two moved
-    // ones from its first particle's search only). Every pair is found once.
+    // unmoved particles (which one is first is decided afresh, since the
+    // slabs are cut afresh), then the pairs around each moved particle (a
+    // pair of two moved ones from its first particle's search only). Every
+    // pair is found once.
     std::vector<std::uint32_t> moved_list;
     moved_list.reserve(moved_count);
     for (std::uint32_t i = 0; i < n; ++i)
