@@ -9,6 +9,10 @@
 // `--steps` steps. The final state hash must be the same for every thread
 // count: the program exits non-zero when it is not.
 //
+// `--state FILE` keeps the warm state in a checkpoint: the first run writes
+// it, later ones with the same scenario and warm fraction read it and skip the
+// warm-up (a deep state of the full paper sample takes tens of minutes).
+//
 // Particle-steps per second count every particle, moving or not; `moving`
 // gives the share the integrators moved at the end. Every result line is
 // `name key=value ...`, so that a script can grep it:
@@ -30,6 +34,7 @@
 
 #include "bench_common.hpp"
 #include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
@@ -41,6 +46,7 @@ struct Options {
   std::filesystem::path scenario;  // empty: the built-in demo
   std::vector<std::string> overrides;
   double warm_fraction = 0.5;
+  std::filesystem::path state;  // empty: warm up every time
   int steps = 2000;
   std::vector<int> threads_list = {1, 2};
 };
@@ -48,7 +54,7 @@ struct Options {
 void print_usage() {
   fmt::print(
       "usage: bench_drilling [--scenario FILE] [--set KEY=VALUE]... [--warm-fraction F]\n"
-      "                      [--steps N] [--threads-list 1,2,...]\n");
+      "                      [--state FILE] [--steps N] [--threads-list 1,2,...]\n");
 }
 
 // Returns no options when --help was asked for; throws on a bad option.
@@ -62,6 +68,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
           options.overrides.push_back(value);
         else if (key == "--warm-fraction")
           options.warm_fraction = bench::parse_positive_double(key, value);
+        else if (key == "--state")
+          options.state = value;
         else if (key == "--steps")
           options.steps = bench::parse_int(key, value, 1);
         else if (key == "--threads-list")
@@ -141,10 +149,18 @@ int run(const Options& options) {
   const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cout);
 
   // The warm-up with every thread: drill to the requested share of the feed,
-  // then on to a heat update (where a checkpoint would be taken).
+  // then on to a heat update (where a checkpoint would be taken). A state
+  // file of the same scenario and fraction replaces it.
+  const std::uint64_t state_hash = settings_hash(
+      fmt::format("{}\nwarm_fraction = {}\n", resolved_toml(scenario), options.warm_fraction));
   const int max_threads = omp_get_max_threads();
   WarmState warm;
-  {
+  if (!options.state.empty() && std::filesystem::exists(options.state)) {
+    CheckpointHeader header;
+    warm.simulation = read_checkpoint(options.state, state_hash, &header);
+    warm.run = header.driver_state;
+    fmt::print("warm state={}\n", options.state.string());
+  } else {
     DrillingRun run = build_drilling_run(scenario);
     const double start = omp_get_wtime();
     run.run_until(options.warm_fraction * run.feed_end_s());
@@ -158,6 +174,11 @@ int run(const Options& options) {
     fmt::print("warm steps={} wall_s={:.1f} run_time_s={:.4f} depth_m={:.5f} particles={}\n",
                run.simulation().step_count(), omp_get_wtime() - start, run.time(),
                run.state().depth_m, run.simulation().particles().size());
+    if (!options.state.empty())
+      write_checkpoint(
+          options.state,
+          {.settings_hash = state_hash, .label = "bench_drilling", .driver_state = warm.run},
+          warm.simulation);
   }
 
   std::vector<TimedRun> runs;

@@ -188,6 +188,36 @@ TEST(Sleeping, SleepersNearTheToolWakeAndStayAwake) {
   EXPECT_EQ(near, 4u);
 }
 
+// The sleepers the tool can reach are looked up on a list made for the
+// tool's axis; moving the axis must find those near its new place.
+TEST(Sleeping, SleepersNearAMovedToolAxisWake) {
+  const SleepSettings sleep = quick_sleep();
+  Simulation sim = resting_layer(sleep);
+  ToolBody tool(flat_disc(1e-3), 1);
+  tool.pose.tip_height_m = sim.particles().position[0].z + kRadius + 0.5e-3;
+  sim.set_tool(std::move(tool));
+  const int steps_to_sleep = static_cast<int>(std::ceil(sleep.rest_time_s / sim.time_step()));
+  for (int s = 0; s < 2 * steps_to_sleep; ++s)
+    sim.step();
+  // The disc over the corner sphere at the origin: all but those near it sleep.
+  ASSERT_EQ(sim.asleep_particles(), sim.particles().size() - 4);
+
+  // Over the opposite corner: its 4 wake; the first 4 fall asleep again.
+  ToolPose pose = sim.tool()->pose;
+  pose.axis_x_m = pose.axis_y_m = (kSide - 1) * kSpacing;
+  sim.set_tool_pose(pose);
+  for (int s = 0; s < 3 * steps_to_sleep; ++s)
+    sim.step();
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool within = std::hypot(p.position[i].x - pose.axis_x_m,
+                                   p.position[i].y - pose.axis_y_m) <= 1e-3 + kRadius + 1e-3;
+    EXPECT_EQ(sim.is_asleep(i), !within)
+        << "sphere at " << p.position[i].x << ", " << p.position[i].y;
+  }
+  EXPECT_EQ(sim.asleep_particles(), p.size() - 4);
+}
+
 // The mixed bed with loose thresholds, so that spheres fall asleep and wake
 // all the time: 0.2 m/s, 20 m/s^2 (slow spheres sleep even in flight), 0.1 ms.
 Simulation restless_bed() {

@@ -212,13 +212,36 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   const Vec3 extent = hi - lo;
   const int axis =
       (extent.x >= extent.y && extent.x >= extent.z) ? 0 : (extent.y >= extent.z ? 1 : 2);
-  std::vector<std::uint32_t> by_coordinate(n);
-  std::iota(by_coordinate.begin(), by_coordinate.end(), 0u);
-  std::sort(by_coordinate.begin(), by_coordinate.end(), [&](std::uint32_t a, std::uint32_t b) {
-    double ca = coordinate(particles.position[a], axis),
-           cb = coordinate(particles.position[b], axis);
+  // Particles by coordinate along the axis. After an incremental build's
+  // few moves, the old order of the unmoved ones still holds: the moved ones
+  // are sorted on their own and merged in, which gives the same order as a
+  // full sort (the order is total).
+  const auto before = [&](std::uint32_t a, std::uint32_t b) {
+    const double ca = coordinate(particles.position[a], axis),
+                 cb = coordinate(particles.position[b], axis);
     return ca < cb || (ca == cb && a < b);
-  });
+  };
+  std::vector<std::uint32_t>& by_coordinate = by_coordinate_;
+  std::vector<std::uint32_t> moved_list;
+  if (incremental) {
+    moved_list.reserve(moved_count);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (moved[i] != 0)
+        moved_list.push_back(i);
+  }
+  if (incremental && axis == sort_axis_ && by_coordinate.size() == n) {
+    std::erase_if(by_coordinate, [&moved](std::uint32_t i) { return moved[i] != 0; });
+    const std::size_t unmoved = by_coordinate.size();
+    by_coordinate.insert(by_coordinate.end(), moved_list.begin(), moved_list.end());
+    std::sort(by_coordinate.begin() + unmoved, by_coordinate.end(), before);
+    std::inplace_merge(by_coordinate.begin(), by_coordinate.begin() + unmoved, by_coordinate.end(),
+                       before);
+  } else {
+    by_coordinate.resize(n);
+    std::iota(by_coordinate.begin(), by_coordinate.end(), 0u);
+    std::sort(by_coordinate.begin(), by_coordinate.end(), before);
+  }
+  sort_axis_ = axis;
   const int wanted_slabs = std::clamp(static_cast<int>(coordinate(extent, axis) / cutoff), 1, 512);
   const std::size_t per_slab = (n + wanted_slabs - 1) / wanted_slabs;
   std::vector<std::uint32_t> slab_of(n);
@@ -287,11 +310,6 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
     // slabs are cut afresh), then the pairs around each moved particle (a
     // pair of two moved ones from its first particle's search only). Every
     // pair is found once.
-    std::vector<std::uint32_t> moved_list;
-    moved_list.reserve(moved_count);
-    for (std::uint32_t i = 0; i < n; ++i)
-      if (moved[i] != 0)
-        moved_list.push_back(i);
     const std::size_t old_chunks = (n + kChunk - 1) / kChunk;
     const std::size_t chunks = old_chunks + (moved_list.size() + kChunk - 1) / kChunk;
     if (chunk_pairs_.size() < chunks)
@@ -410,6 +428,8 @@ void NeighborList::restore(Snapshot snapshot) {
   conductance = std::move(snapshot.conductance);
   skin_ = snapshot.skin;
   build_count_ = snapshot.build_count;
+  by_coordinate_.clear();
+  sort_axis_ = -1;
   selected_start_.assign(1, 0);
   selected_rows_.clear();
   selected_pairs_ = 0;

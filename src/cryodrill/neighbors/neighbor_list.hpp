@@ -103,6 +103,10 @@ class NeighborList {
   std::vector<std::uint32_t> selected_start_;  // slabs+1, into selected_rows_
   std::vector<std::uint32_t> selected_rows_;   // first particles, in slab order
   std::size_t selected_pairs_ = 0;
+  // The particles by coordinate along the slab axis at the last build
+  // (derived, not in the snapshot; empty: sort afresh).
+  std::vector<std::uint32_t> by_coordinate_;
+  int sort_axis_ = -1;
   // Scratch of build(): the partners found for each chunk of rows (a full
   // build), or the (first, second) pairs of each chunk (an incremental one).
   std::vector<std::vector<std::uint32_t>> chunk_partners_;

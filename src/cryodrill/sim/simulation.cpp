@@ -218,7 +218,7 @@ void Simulation::apply_domain() {
   // The sleep changes of the last step's end, then nothing more to do while
   // there is no floor and nothing is frozen (the fast path).
   if (index_stale_)
-    refresh_moving_index();
+    update_moving_index();
   const double floor = active_floor_;
   if (floor == kNoFloor && frozen_list_.empty()) {
     floor_applied_ = floor;
@@ -247,6 +247,7 @@ void Simulation::apply_domain() {
       frozen_list_.pop_back();
       frozen_[i] = 0;
       moving_[i] = 1;  // a frozen particle is not asleep
+      index_added_.push_back(i);
       changed = true;
     }
     // Moving particles that went below it freeze (sleepers do not move).
@@ -279,11 +280,12 @@ void Simulation::apply_domain() {
   }
   floor_applied_ = floor;
   if (changed)
-    refresh_moving_index();
+    update_moving_index();
 }
 
 void Simulation::refresh_moving_index() {
   index_stale_ = false;
+  index_added_.clear();
   active_count_ = 0;
   for (std::uint8_t m : moving_)
     active_count_ += m;
@@ -298,6 +300,34 @@ void Simulation::refresh_moving_index() {
   neighbors_.select(moving_);
 }
 
+void Simulation::update_moving_index() {
+  // From the changes since the index was made: drop the particles that
+  // stopped, merge in those that started (both lists may hold a particle
+  // that changed twice; the flags decide).
+  if (all_moving_) {
+    refresh_moving_index();
+    return;
+  }
+  index_stale_ = false;
+  std::erase_if(moving_index_, [this](std::uint32_t i) { return moving_[i] == 0; });
+  std::vector<std::uint32_t>& added = index_added_;
+  std::erase_if(added, [this](std::uint32_t i) { return moving_[i] == 0; });
+  std::sort(added.begin(), added.end());
+  added.erase(std::unique(added.begin(), added.end()), added.end());
+  const std::size_t old_size = moving_index_.size();
+  moving_index_.insert(moving_index_.end(), added.begin(), added.end());
+  std::inplace_merge(moving_index_.begin(), moving_index_.begin() + old_size, moving_index_.end());
+  moving_index_.erase(std::unique(moving_index_.begin(), moving_index_.end()), moving_index_.end());
+  index_added_.clear();
+  active_count_ = moving_index_.size();
+  all_moving_ = active_count_ == particles_.size();
+  if (all_moving_) {
+    moving_index_.clear();
+    return;
+  }
+  neighbors_.select(moving_);
+}
+
 bool Simulation::near_tool(const ToolFrame& frame, const Vec3& center, double radius,
                            double margin) const {
   const Vec3 c = frame.to_tool(center);
@@ -307,62 +337,144 @@ bool Simulation::near_tool(const ToolFrame& frame, const Vec3& center, double ra
 }
 
 void Simulation::update_sleep() {
-  // Per particle, at the end of the step (each writes only itself): a sleeper
-  // wakes on a request of the contact stage, near the tool or near a moving
-  // wall; a moving particle counts its steps at rest and falls asleep after
-  // sleep_after_steps_ of them.
-  const std::size_t n = particles_.size();
+  // At the end of the step: sleepers wake on a request of the contact stage,
+  // near the tool or near a moving wall; each moving particle counts its
+  // steps at rest and falls asleep after sleep_after_steps_ of them. The
+  // work is over the moving particles and the few sleepers that can wake,
+  // not over every particle.
   ParticleStore& p = particles_;
   std::optional<ToolFrame> frame;
   if (tool_)
     frame.emplace(tool_->pose);
+  const double margin = sleep_.tool_margin_m;
+  std::vector<std::uint32_t>& woken = index_added_;
+  const std::size_t woken_before = woken.size();
+  auto wake = [&](std::uint32_t i) {
+    if (asleep_[i] == 0)
+      return;
+    asleep_[i] = 0;
+    rest_steps_[i] = 0;
+    moving_[i] = 1;  // a sleeper is never below the floor
+    woken.push_back(i);
+  };
+  for (std::vector<std::uint32_t>& requests : wake_requests_) {
+    for (std::uint32_t i : requests) {
+      wake_[i] = 0;
+      wake(i);
+    }
+    requests.clear();
+  }
   std::vector<std::size_t> moving_walls;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (norm2(walls_[w].velocity) > 0.0)
       moving_walls.push_back(w);
+  if (!moving_walls.empty()) {
+    // A moving wall can reach any sleeper: look at each.
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (asleep_[i] == 0)
+        continue;
+      bool touches = frame && near_tool(*frame, p.position[i], p.radius[i], margin);
+      for (std::size_t w : moving_walls)
+        touches = touches || touch(walls_[w], p.position[i], p.radius[i] + skin_).overlap > 0.0;
+      if (touches)
+        wake(static_cast<std::uint32_t>(i));
+    }
+  } else if (frame) {
+    for (std::uint32_t i : sleepers_the_tool_can_reach(*frame))
+      wake(i);
+  }
+
+  // Rest counting (each particle writes only itself).
   const double speed2 = sleep_.speed_m_s * sleep_.speed_m_s;
   const double acceleration2 = sleep_.acceleration_m_s2 * sleep_.acceleration_m_s2;
-  const double margin = sleep_.tool_margin_m;
-  bool changed = false;
-#pragma omp parallel for schedule(static) reduction(|| : changed) if (n >= kParallelMinParticles)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = p.position[i];
+#pragma omp parallel if (active_count_ >= kParallelMinParticles)
+  for_each_moving([&](std::size_t i) {
     const double radius = p.radius[i];
-    if (asleep_[i] != 0) {
-      bool wake = wake_[i] != 0 || (frame && near_tool(*frame, x, radius, margin));
-      for (std::size_t w : moving_walls)
-        wake = wake || touch(walls_[w], x, radius + skin_).overlap > 0.0;
-      wake_[i] = 0;
-      if (wake) {
-        asleep_[i] = 0;
-        rest_steps_[i] = 0;
-        moving_[i] = 1;  // a sleeper is never below the floor
-        changed = true;
-      }
-      continue;
-    }
-    if (frozen_[i] != 0)
-      continue;
     const bool at_rest = norm2(p.velocity[i]) < speed2 &&
                          norm2(p.angular_velocity[i]) * radius * radius < speed2 &&
                          norm2(p.force[i]) * p.inv_mass[i] * p.inv_mass[i] < acceleration2 &&
-                         !(frame && near_tool(*frame, x, radius, margin));
+                         !(frame && near_tool(*frame, p.position[i], radius, margin));
     if (!at_rest) {
       rest_steps_[i] = 0;
     } else if (++rest_steps_[i] >= sleep_after_steps_) {
       asleep_[i] = 1;
       moving_[i] = 0;
       bring_to_rest(i);
-      changed = true;
     }
+  });
+  std::vector<std::uint32_t>& fell_asleep = fell_asleep_;
+  fell_asleep.clear();
+  if (all_moving_) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (moving_[i] == 0)
+        fell_asleep.push_back(static_cast<std::uint32_t>(i));
+  } else {
+    for (std::uint32_t i : moving_index_)
+      if (moving_[i] == 0)
+        fell_asleep.push_back(i);
   }
+  if (frame)
+    watch_new_sleepers(*frame, fell_asleep);
+
   // The index and the selection follow at the start of the next step.
-  if (changed) {
+  if (woken.size() > woken_before || !fell_asleep.empty()) {
     index_stale_ = true;
-    active_count_ = 0;
-    for (std::uint8_t m : moving_)
-      active_count_ += m;
+    active_count_ += woken.size() - woken_before;
+    active_count_ -= fell_asleep.size();
   }
+}
+
+std::vector<std::uint32_t> Simulation::sleepers_the_tool_can_reach(const ToolFrame& frame) {
+  // The watch list holds the sleepers within the tool's reach of its axis,
+  // by height; the others cannot come near while the axis stays where it is.
+  if (!(tool_watch_axis_x_ == frame.origin.x && tool_watch_axis_y_ == frame.origin.y)) {
+    tool_watch_.clear();
+    std::vector<std::uint32_t> sleepers;
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (asleep_[i] != 0)
+        sleepers.push_back(static_cast<std::uint32_t>(i));
+    tool_watch_axis_x_ = frame.origin.x;
+    tool_watch_axis_y_ = frame.origin.y;
+    watch_new_sleepers(frame, sleepers);
+  }
+  // Those within reach are in the tool's height range, padded by the largest radius.
+  const double margin = sleep_.tool_margin_m;
+  const double low = frame.origin.z + tool_->min_z_m() - max_radius_ - margin;
+  const double high = frame.origin.z + tool_->max_z_m() + max_radius_ + margin;
+  std::vector<std::uint32_t> reached;
+  auto k = std::lower_bound(tool_watch_.begin(), tool_watch_.end(), low,
+                            [](const WatchedSleeper& w, double z) { return w.z_m < z; });
+  for (; k != tool_watch_.end() && k->z_m <= high; ++k)
+    if (asleep_[k->index] != 0 &&
+        near_tool(frame, particles_.position[k->index], particles_.radius[k->index], margin))
+      reached.push_back(k->index);
+  return reached;
+}
+
+void Simulation::watch_new_sleepers(const ToolFrame& frame,
+                                    std::span<const std::uint32_t> sleepers) {
+  const double margin = sleep_.tool_margin_m;
+  const std::size_t old_size = tool_watch_.size();
+  for (std::uint32_t i : sleepers) {
+    const Vec3& x = particles_.position[i];
+    const double dx = x.x - frame.origin.x, dy = x.y - frame.origin.y;
+    const double reach = tool_->bounding_radius_m() + particles_.radius[i] + margin;
+    if (dx * dx + dy * dy <= reach * reach)
+      tool_watch_.push_back({x.z, i});
+  }
+  if (tool_watch_.size() == old_size)
+    return;
+  // Merge by height, dropping the entries of particles that woke since
+  // (not asleep, or asleep somewhere else).
+  const auto by_height = [](const WatchedSleeper& a, const WatchedSleeper& b) {
+    return a.z_m < b.z_m || (a.z_m == b.z_m && a.index < b.index);
+  };
+  std::sort(tool_watch_.begin() + old_size, tool_watch_.end(), by_height);
+  std::inplace_merge(tool_watch_.begin(), tool_watch_.begin() + old_size, tool_watch_.end(),
+                     by_height);
+  std::erase_if(tool_watch_, [&](const WatchedSleeper& w) {
+    return asleep_[w.index] == 0 || particles_.position[w.index].z != w.z_m;
+  });
 }
 
 void Simulation::update_neighbors() {
@@ -376,7 +488,8 @@ void Simulation::rebuild_neighbors() {
   if (particles_.size() < kReorderMinParticles ||
       neighbors_.build_count() % kReorderEveryBuilds != 0) {
     neighbors_.build(particles_, skin_);
-    refresh_moving_index();
+    if (!all_moving_)
+      neighbors_.select(moving_);
     return;
   }
   // Sort the store along the grid first, then carry the contact state and
@@ -437,6 +550,7 @@ void Simulation::rebuild_neighbors() {
   }
   neighbors_.build(particles_, skin_, &order);
   refresh_moving_index();
+  forget_tool_watch();  // its indices are the old ones
 }
 
 void Simulation::compute_contacts() {
@@ -457,6 +571,8 @@ void Simulation::compute_contacts() {
   // has the effective mass of a contact with a wall, and a sleeper within the
   // skin of a fast particle is asked to wake.
   const bool wake_requests = !wake_.empty();
+  if (wake_requests && wake_requests_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    wake_requests_.resize(omp_get_max_threads());
   const double wake_speed2 = sleep_.wake_speed_m_s * sleep_.wake_speed_m_s;
   auto pair_contact = [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair, auto all_moving) {
     constexpr bool kAllMoving = decltype(all_moving)::value;
@@ -470,10 +586,12 @@ void Simulation::compute_contacts() {
       if (wake_requests && move_i != move_j) {
         const std::uint32_t still = move_i ? j : i, mover = move_i ? i : j;
         const double reach = radius_sum + skin_;
-        if (asleep_[still] != 0 && distance2 < reach * reach &&
+        if (asleep_[still] != 0 && wake_[still] == 0 && distance2 < reach * reach &&
             (norm2(p.velocity[mover]) > wake_speed2 ||
-             norm2(p.angular_velocity[mover]) * p.radius[mover] * p.radius[mover] > wake_speed2))
+             norm2(p.angular_velocity[mover]) * p.radius[mover] * p.radius[mover] > wake_speed2)) {
           wake_[still] = 1;
+          wake_requests_[omp_get_thread_num()].push_back(still);
+        }
       }
     }
     if (distance2 >= radius_sum * radius_sum) {
@@ -938,6 +1056,9 @@ void Simulation::restore(SimulationSnapshot s) {
   frozen_list_.clear();
   floor_applied_ = kNoFloor;
   refresh_moving_index();
+  forget_tool_watch();
+  for (std::vector<std::uint32_t>& requests : wake_requests_)
+    requests.clear();
 
   if (tool_) {
     reset_tool_state();

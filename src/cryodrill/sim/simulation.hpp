@@ -232,11 +232,22 @@ class Simulation {
   void sort_frozen_list();     // by height, then index
   // Rest: zero velocities and accumulators, empty tool slots and reaction share.
   void bring_to_rest(std::size_t i);
-  // After the flags changed or the list was rebuilt: the index list of the
-  // integrated particles and the neighbour list's selection of pairs.
+  // The index list of the integrated particles and the neighbour list's
+  // selection of pairs: from every flag (after a renumbering or a restore),
+  // or from the old index and index_added_ (after a few flags changed).
   void refresh_moving_index();
+  void update_moving_index();
   // End of a step (sleeping on): rest counters, waking and falling asleep.
   void update_sleep();
+  // The sleepers within the margin of the tool, from the watch list (made
+  // afresh from every sleeper when the axis is not the one it was made for).
+  std::vector<std::uint32_t> sleepers_the_tool_can_reach(const ToolFrame& frame);
+  // Adds the sleepers within the tool's reach of its axis to the watch list.
+  void watch_new_sleepers(const ToolFrame& frame, std::span<const std::uint32_t> sleepers);
+  void forget_tool_watch() {
+    tool_watch_.clear();
+    tool_watch_axis_x_ = std::numeric_limits<double>::quiet_NaN();
+  }
   // Whether world point `center` of a sphere of `radius` is within `margin`
   // of the tool's bounding cylinder (false without a tool).
   bool near_tool(const ToolFrame& frame, const Vec3& center, double radius, double margin) const;
@@ -320,6 +331,8 @@ class Simulation {
   std::vector<std::uint32_t> moving_index_;
   std::vector<std::uint32_t> frozen_list_;
   std::vector<std::uint32_t> fresh_frozen_;  // scratch of apply_domain
+  std::vector<std::uint32_t> index_added_;   // particles that started moving since the index
+  std::vector<std::uint32_t> fell_asleep_;   // scratch of update_sleep
   std::size_t active_count_ = 0;
   std::size_t evaluated_pairs_ = 0;  // written by the contact stage
   bool all_moving_ = true;
@@ -332,6 +345,20 @@ class Simulation {
   std::vector<std::uint8_t> asleep_;
   std::vector<std::uint32_t> rest_steps_;
   std::vector<std::uint8_t> wake_;
+  // The particles whose wake_ each thread set, in no particular order.
+  std::vector<std::vector<std::uint32_t>> wake_requests_;
+  // The tool watch: the sleepers within the tool's reach of its axis, by
+  // height (z_m as they fell asleep; an entry whose particle woke is stale and
+  // dropped at the next merge). Only they can come near the tool while its
+  // axis stays put, so the others need no check. Derived: forgotten on a
+  // renumbering or a restore and made again.
+  struct WatchedSleeper {
+    double z_m;
+    std::uint32_t index;
+  };
+  std::vector<WatchedSleeper> tool_watch_;
+  double tool_watch_axis_x_ = std::numeric_limits<double>::quiet_NaN();  // m
+  double tool_watch_axis_y_ = std::numeric_limits<double>::quiet_NaN();  // m
 };
 
 // Rayleigh time of a sphere: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
