@@ -302,8 +302,10 @@ void Simulation::refresh_moving_index() {
 
 void Simulation::update_moving_index() {
   // From the changes since the index was made: drop the particles that
-  // stopped, merge in those that started (both lists may hold a particle
-  // that changed twice; the flags decide).
+  // stopped, merge in those that started. A particle changes at most once
+  // between two updates (a wake at a step's end, an unfreeze at the next
+  // start, each followed by an update), so index_added_ holds each once and
+  // none that the index holds.
   if (all_moving_) {
     refresh_moving_index();
     return;
@@ -311,14 +313,11 @@ void Simulation::update_moving_index() {
   index_stale_ = false;
   std::erase_if(moving_index_, [this](std::uint32_t i) { return moving_[i] == 0; });
   std::vector<std::uint32_t>& added = index_added_;
-  std::erase_if(added, [this](std::uint32_t i) { return moving_[i] == 0; });
   std::sort(added.begin(), added.end());
-  added.erase(std::unique(added.begin(), added.end()), added.end());
   const std::size_t old_size = moving_index_.size();
   moving_index_.insert(moving_index_.end(), added.begin(), added.end());
   std::inplace_merge(moving_index_.begin(), moving_index_.begin() + old_size, moving_index_.end());
-  moving_index_.erase(std::unique(moving_index_.begin(), moving_index_.end()), moving_index_.end());
-  index_added_.clear();
+  added.clear();
   active_count_ = moving_index_.size();
   all_moving_ = active_count_ == particles_.size();
   if (all_moving_) {
@@ -347,8 +346,8 @@ void Simulation::update_sleep() {
   if (tool_)
     frame.emplace(tool_->pose);
   const double margin = sleep_.tool_margin_m;
+  // The start of this step updated the index, so index_added_ is empty here.
   std::vector<std::uint32_t>& woken = index_added_;
-  const std::size_t woken_before = woken.size();
   auto wake = [&](std::uint32_t i) {
     if (asleep_[i] == 0)
       return;
@@ -417,9 +416,9 @@ void Simulation::update_sleep() {
     watch_new_sleepers(*frame, fell_asleep);
 
   // The index and the selection follow at the start of the next step.
-  if (woken.size() > woken_before || !fell_asleep.empty()) {
+  if (!woken.empty() || !fell_asleep.empty()) {
     index_stale_ = true;
-    active_count_ += woken.size() - woken_before;
+    active_count_ += woken.size();
     active_count_ -= fell_asleep.size();
   }
 }
