@@ -52,7 +52,13 @@ class OneThread {
 
 TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
   const OneThread one_thread;
-  const Scenario scenario = load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/sample_small.toml");
+  // The file steps at 0.3 of the Rayleigh time. Here [sample] gives that as
+  // the preparation's step and [simulation] another: the preparation must
+  // take the sample's (checked against the run below, which steps at the
+  // file's 0.3).
+  const Scenario scenario =
+      load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/sample_small.toml",
+                         {"simulation.rayleigh_fraction=0.2", "sample.rayleigh_fraction=0.3"});
   const SampleSettings& settings = *scenario.sample;
   const PreparedSample sample = prepare_sample(scenario);
   const SampleReport& r = sample.report;
@@ -120,6 +126,7 @@ TEST(SamplePrepare, ReducedPaperSampleIsStaticAndCanBeStartedFrom) {
   Simulation sim = simulation_from_sample(run);
   EXPECT_EQ(sim.particles().size(), r.prepared.particles);
   EXPECT_EQ(sim.time(), 0.0);
+  EXPECT_EQ(r.time_step_s, sim.time_step());
   const double gravity = norm(run.simulation.gravity_m_s2);
   const std::uint64_t contacts = sim.diagnostics().contacts;
   for (int k = 0; k < 4000; ++k)

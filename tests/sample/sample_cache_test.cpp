@@ -17,18 +17,28 @@ Scenario paper_case(const std::vector<std::string>& overrides = {}) {
 TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
   const std::uint64_t key = sample_preparation_hash(paper_case());
   // Not shaping: the particles' conductivity and heat capacity, the threads,
-  // the time scale, sleeping (a preparation never sleeps), the drilling.
-  EXPECT_EQ(
-      sample_preparation_hash(paper_case(
-          {"material.0.conductivity_w_mk=4.5", "material.0.heat_capacity_j_kgk=297.9",
-           "simulation.threads=2", "simulation.time_scale=10.0", "simulation.sleep.enabled=true",
-           "simulation.sleep.rest_time_s=0.02", "drilling.feed_mm_min=25.0"})),
-      key);
+  // the time scale, sleeping (a preparation never sleeps), the drilling, and
+  // the run's step where [sample] gives the preparation's.
+  EXPECT_EQ(sample_preparation_hash(paper_case(
+                {"material.0.conductivity_w_mk=4.5", "material.0.heat_capacity_j_kgk=297.9",
+                 "simulation.threads=2", "simulation.time_scale=10.0",
+                 "simulation.sleep.enabled=true", "simulation.sleep.rest_time_s=0.02",
+                 "drilling.feed_mm_min=25.0", "simulation.rayleigh_fraction=0.3"})),
+            key);
   // Shaping: the container, a zone, the shear modulus, the friction, the step.
   for (const char* change : {"sample.height_m=0.12", "sample.zone.0.diameter_m=0.0012",
                              "material.0.shear_modulus_pa=5.0e7", "interaction.0.friction=0.3",
-                             "simulation.rayleigh_fraction=0.3"})
+                             "sample.rayleigh_fraction=0.3"})
     EXPECT_NE(sample_preparation_hash(paper_case({change})), key) << change;
+  // The preparation's step is the same sample whichever key gives it: the
+  // paper case ([simulation] 0.4, [sample] 0.2) shares the sample of a
+  // scenario that gives 0.2 in [simulation] alone.
+  ASSERT_EQ(paper_case().sample->rayleigh_fraction, 0.2);
+  Scenario simulation_only = paper_case({"simulation.rayleigh_fraction=0.2"});
+  simulation_only.sample->rayleigh_fraction.reset();
+  EXPECT_EQ(sample_preparation_hash(simulation_only), key);
+  simulation_only.simulation.rayleigh_fraction = 0.4;
+  EXPECT_NE(sample_preparation_hash(simulation_only), key);
 }
 
 TEST(SampleCache, OtherScenariosPassThrough) {

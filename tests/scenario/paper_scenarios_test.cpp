@@ -52,6 +52,7 @@ TEST(PaperScenarios, LoadWithThePapersValues) {
     EXPECT_EQ(d.measurement_elements, (std::vector<std::size_t>{1, 5, 13, 20}));
     // The accelerations docs/speed.md chose from the reduced case.
     EXPECT_EQ(s.simulation.time_scale, 3.0);
+    EXPECT_EQ(s.simulation.rayleigh_fraction, 0.4);
     EXPECT_TRUE(s.simulation.sleep.enabled);
 
     // And `cryodrill check` says ok.

@@ -19,10 +19,15 @@ struct ImpactResult {
   double max_overlap = 0.0;
   double contact_time = 0.0;
   double rebound_speed = 0.0;  // relative separation speed after contact
+  int contact_steps = 0;
 };
 
-// Two spheres of radius r approach along x with relative speed v, no gravity.
-ImpactResult head_on(double restitution, double speed, double steps_per_contact) {
+// Two spheres of radius r approach along x with relative speed v, no gravity,
+// at a time step of 1/steps_per_contact of the expected contact time, or, if
+// rayleigh_fraction > 0, at that fraction of the Rayleigh time (as a scenario
+// sets it).
+ImpactResult head_on(double restitution, double speed, double steps_per_contact,
+                     double rayleigh_fraction = 0.0) {
   const double r = 0.5e-3;
   MaterialTable materials = test::soil_and_steel({0.48, restitution, 0.0});
   ParticleStore p;
@@ -38,8 +43,10 @@ ImpactResult head_on(double restitution, double speed, double steps_per_contact)
   const double d_max = std::pow(5.0 * 0.5 * mass * speed * speed / (4.0 * k), 0.4);
   SimulationConfig config;
   config.gravity_m_s2 = {};
-  config.time_step_s = 2.9432 * d_max / speed / steps_per_contact;
+  config.time_step_s = rayleigh_fraction > 0.0 ? 0.0 : 2.9432 * d_max / speed / steps_per_contact;
+  config.rayleigh_fraction = rayleigh_fraction > 0.0 ? rayleigh_fraction : config.rayleigh_fraction;
   Simulation sim(std::move(materials), std::move(p), {}, config);
+  steps_per_contact = 2.9432 * d_max / speed / sim.time_step();  // for the loop's bound
 
   ImpactResult result;
   int contact_steps = 0;
@@ -57,6 +64,7 @@ ImpactResult head_on(double restitution, double speed, double steps_per_contact)
     }
   }
   result.contact_time = contact_steps * sim.time_step();
+  result.contact_steps = contact_steps;
   result.rebound_speed = sim.particles().velocity[1].x - sim.particles().velocity[0].x;
   return result;
 }
@@ -86,6 +94,27 @@ TEST(HertzImpact, ReboundRestitutionMatchesConfiguredValue) {
       const ImpactResult r = head_on(e, speed, 200.0);
       EXPECT_TRUE(test::near_relative(r.rebound_speed / speed, e, 0.02))
           << "e = " << e << ", v = " << speed;
+    }
+  }
+}
+
+TEST(HertzImpact, RestitutionHoldsAtTheStepsOfThePaperCases) {
+  // The paper steps at 0.2 of the Rayleigh time; its cases here step at 0.4,
+  // the top of the range DEM codes advise (docs/speed.md). Their fastest
+  // impacts are those of the bit's rim at S = 3: 10 mm x 2 pi x 6 turns/s =
+  // 0.38 m/s; 1 m/s adds a margin. A contact of the 1 mm spheres then lasts
+  // 16-20 steps at 0.2 and 8-10 at 0.4. 5 %: velocity Verlet misses the
+  // instant of touching and of parting by up to a step, so coarse contacts
+  // do not give e to the 2 % of the resolved test above; at 0.2 the error is
+  // 1-3 %, at 0.4 4-5 % (measured: e = 0.487, 0.491 and 0.477, 0.481), and
+  // the reduced drilling case moved by under 0.1 C at the bit between the two.
+  for (double fraction : {0.2, 0.4}) {
+    for (double speed : {0.38, 1.0}) {
+      const ImpactResult r = head_on(0.5, speed, 0.0, fraction);
+      EXPECT_TRUE(test::near_relative(r.rebound_speed / speed, 0.5, 0.05))
+          << "Rayleigh fraction " << fraction << ", v = " << speed
+          << ": e = " << r.rebound_speed / speed << " over " << r.contact_steps << " steps";
+      EXPECT_GE(r.contact_steps, fraction < 0.3 ? 16 : 8);
     }
   }
 }

@@ -252,6 +252,8 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   // particle (and the sample cache's hash leaves [simulation.sleep] out).
   SimulationConfig config = simulation_config(scenario);
   config.sleep = SleepSettings{};
+  if (sample.rayleigh_fraction)
+    config.rayleigh_fraction = *sample.rayleigh_fraction;
   Simulation sim(materials, std::move(store), walls, config);
   report.time_step_s = sim.time_step();
   report.threads = omp_get_max_threads();

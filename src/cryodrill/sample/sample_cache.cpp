@@ -31,6 +31,12 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
   shaping.simulation.time_scale = 1.0;
   shaping.simulation.sleep = SleepSettings{};
   shaping.simulation.duration_s = SimulationSettings{}.duration_s;
+  // The step the preparation takes, stated once: a sample prepared at 0.2 of
+  // the Rayleigh time is the same whichever key said so.
+  if (shaping.sample && shaping.sample->rayleigh_fraction) {
+    shaping.simulation.rayleigh_fraction = *shaping.sample->rayleigh_fraction;
+    shaping.sample->rayleigh_fraction.reset();
+  }
   shaping.source = "sample";
   // The preparation is isothermal: conductivities and heat capacities do not
   // shape it, so the paper's cases that differ only in them share a sample.

@@ -984,6 +984,7 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
                             "settle_max_s",
                             "relax_min_s",
                             "relax_max_s",
+                            "rayleigh_fraction",
                             "zone",
                             "compaction"});
   sample.container_radius_m =
@@ -1026,6 +1027,8 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
     fail(node ? origins.where(*node) : reader.where(), "sample.relax_max_s",
          fmt::format("must be >= relax_min_s ({})", sample.relax_min_s));
   }
+  if (reader.find("rayleigh_fraction") != nullptr)
+    sample.rayleigh_fraction = reader.number("rayleigh_fraction", 0.0, {0.0, false, 1.0, true});
 
   // [[sample.zone]]: at least one, names unique, bands disjoint.
   const std::vector<const toml::table*> zones = reader.array_of_tables("zone");
@@ -1777,6 +1780,8 @@ std::string resolved_sample_toml(const SampleSettings& sample) {
   line("settle_max_s", format_number(sample.settle_max_s));
   line("relax_min_s", format_number(sample.relax_min_s));
   line("relax_max_s", format_number(sample.relax_max_s));
+  if (sample.rayleigh_fraction)  // absent: the simulation's
+    line("rayleigh_fraction", format_number(*sample.rayleigh_fraction));
 
   const CompactionSettings& compaction = sample.compaction;
   out += "\n[sample.compaction]\n";

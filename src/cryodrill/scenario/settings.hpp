@@ -165,6 +165,10 @@ struct SampleSettings {
   double settle_max_s = 0.3;
   double relax_min_s = 0.005;
   double relax_max_s = 0.5;
+  // The preparation's time step as a fraction of the Rayleigh time (when
+  // [simulation] time_step_s is 0); empty: [simulation] rayleigh_fraction.
+  // A run on the prepared sample steps at the simulation's.
+  std::optional<double> rayleigh_fraction;
   std::vector<SampleZoneSettings> zones;
   CompactionSettings compaction;
 };
