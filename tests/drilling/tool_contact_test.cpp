@@ -52,6 +52,25 @@ TriangleMesh flat_disc(double radius, int segments, double z = 0.0) {
   return mesh;
 }
 
+// A horizontal annulus about the axis between `inner` and `outer`, `segments`
+// quads of two triangles around it; normal +z. Its triangles are small, so a
+// sphere on it has a few candidates, not every wedge of a disc.
+TriangleMesh flat_annulus(double inner, double outer, int segments, double z = 0.0) {
+  TriangleMesh mesh;
+  for (int k = 0; k < segments; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / segments;
+    mesh.vertices.push_back({inner * std::cos(angle), inner * std::sin(angle), z});
+    mesh.vertices.push_back({outer * std::cos(angle), outer * std::sin(angle), z});
+  }
+  for (int k = 0; k < segments; ++k) {
+    const auto a = static_cast<std::uint32_t>(2 * k), b = a + 1;
+    const auto c = static_cast<std::uint32_t>(2 * ((k + 1) % segments)), d = c + 1;
+    mesh.triangles.push_back({a, b, d});
+    mesh.triangles.push_back({a, d, c});
+  }
+  return mesh;
+}
+
 // The overlap at which the Hertz force of a sphere on steel equals its weight.
 double static_overlap(const MaterialTable& materials, double mass) {
   const double e_star = effective_youngs_modulus(materials[0], materials[1]);
@@ -187,6 +206,46 @@ TEST(ToolContact, SpinningDiscDragsARestingSphereWithKineticFriction) {
   EXPECT_TRUE(test::near_relative(sim.tool_torque().z, expected_torque.z, 1e-9));
   EXPECT_TRUE(test::near_relative(sim.tool_torque().y, expected_torque.y, 1e-9));
   EXPECT_LT(sim.tool_torque().z, 0.0);
+}
+
+TEST(ToolContact, KeptCandidatesFollowASphereAcrossATurningTool) {
+  // A frictionless sphere rests on an annulus turning at 200 rad/s under it:
+  // in the tool frame it crosses the triangles at 1 m/s, a full turn (all
+  // 256) in 10,600 steps. Each particle keeps its candidate triangles for
+  // some steps (Simulation::ToolCandidates: here about 30); kept too long,
+  // they would miss the triangle under the sphere and it would fall. At every
+  // step the sphere must feel what it feels on a plane wall at that height:
+  // the same law on the same overlap. 1e-9: the overlap (0.1 um) is a
+  // difference of coordinates near 5 mm taken in a frame turned anew each
+  // step, whose round-off (1e-18 m) is 1e-11 of it; a missed triangle would
+  // be all of it.
+  const double lever = 5.0e-3, omega = 200.0, floor_height = 0.004;
+  MaterialTable materials = test::soil_and_steel({0.0, 0.5, 0.0});
+  ParticleStore probe;
+  probe.add(materials, 0, kRadius, {}, 100.0);
+  const Vec3 center = {lever, 0.0,
+                       floor_height + kRadius - 1.5 * static_overlap(materials, probe.mass[0])};
+  Simulation on_wall = one_sphere(materials, center, {test::floor_wall(1, 200.0, floor_height)});
+  Simulation on_tool = one_sphere(materials, center, {});
+  ToolPose pose;
+  pose.tip_height_m = floor_height;
+  pose.angular_velocity_rad_s = omega;
+  ToolBody tool(flat_annulus(3.0e-3, 7.0e-3, 128), 1);
+  tool.pose = pose;
+  on_tool.set_tool(std::move(tool));
+  const int steps = static_cast<int>(2.0 * std::numbers::pi / omega / on_tool.time_step()) + 1;
+  ASSERT_GT(steps, 5000);
+  for (int s = 0; s < steps; ++s) {
+    pose.angle_rad = omega * (on_tool.time() + on_tool.time_step());
+    on_tool.set_tool_pose(pose);
+    on_wall.step();
+    on_tool.step();
+    ASSERT_TRUE(test::near_relative(contact_force(on_tool).z, contact_force(on_wall).z, 1e-9))
+        << "step " << s;
+    ASSERT_EQ(on_tool.diagnostics().contacts, 1u) << "step " << s;
+  }
+  EXPECT_TRUE(test::near_relative(on_tool.particles().position[0].z,
+                                  on_wall.particles().position[0].z, 1e-12));
 }
 
 TEST(ToolContact, ContactHistoryFollowsTheParticleThroughReordering) {

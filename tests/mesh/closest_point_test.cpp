@@ -161,6 +161,18 @@ TEST(MeshContact, FlatSquareNearTheSharedEdge) {
   expect_one_plane_contact(square(false), {0.2e-3, 0.1e-3, kHeight});
 }
 
+TEST(MeshContact, FlatSquareAHairFromTheSharedEdge) {
+  // 10 nm and 1 nm from the diagonal, and 10 nm from the shared vertex: the
+  // face point is nearer than the other triangle's edge or vertex point by
+  // less than the coincidence tolerance (d^2 / 2h ~ 1e-13 m), though the two
+  // points are d apart. Still one contact, not the surface felt twice.
+  for (double d : {10e-9, 1e-9}) {
+    const double off = d / std::sqrt(2.0);
+    expect_one_plane_contact(square(false), {0.3e-3 + off, 0.3e-3 - off, kHeight});
+  }
+  expect_one_plane_contact(square(true), {10e-9, 3e-9, kHeight});
+}
+
 TEST(MeshContact, FlatSquareOnTheSharedEdge) {
   expect_one_plane_contact(square(false), {0.3e-3, 0.3e-3, kHeight});
   expect_one_plane_contact(square(false), {-0.7e-3, -0.7e-3, kHeight});

@@ -10,12 +10,17 @@
 // touches (distance from the centre to the triangle below the radius):
 //   1. A contact on a face is always a contact.
 //   2. A contact on an edge or a vertex at point q is dropped when q also lies on
-//      another touched triangle whose own closest point is nearer the centre.
-//      Then q is not a local minimum of the distance over the surface: the
-//      direction from q to the centre lies outside the normal cone of that edge
-//      or vertex (for a flat or concave edge the cone holds no other direction
-//      than the face normals), and the neighbouring face or edge already gives
-//      the contact.
+//      another touched triangle whose own closest point is nearer the centre,
+//      or as near (to `coincidence_m`) and on a face where q is on an edge or
+//      vertex, or on an edge where q is on a vertex. Then q is not a local
+//      minimum of the distance over the surface: the direction from q to the
+//      centre lies outside the normal cone of that edge or vertex (for a flat
+//      or concave edge the cone holds no other direction than the face
+//      normals), and the neighbouring face or edge already gives the contact.
+//      ("As near": on a flat surface a centre a few 10 nm from an edge is
+//      nearer the face point than the edge point by less than round-off, yet
+//      the two points are apart; without the second clause both stayed, and
+//      the sphere felt the surface twice.)
 //   3. Of the contacts left, those at the same point (within
 //      `coincidence_m`) are one contact seen through several triangles (a
 //      sphere over a shared edge or vertex, or a face and an edge disagreeing by
@@ -188,6 +193,8 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
   if (contacts.size() < 2)
     return;
 
+  const auto rank = [](TriangleFeature f) { return is_face(f) ? 0 : is_edge(f) ? 1 : 2; };
+
   // Rule 2: an edge or vertex contact at q is dropped when another touched
   // triangle contains q and comes nearer the centre. Dropped entries are swapped
   // behind `live`; every test reads all entries, so the order of the decisions
@@ -199,7 +206,10 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
     if (!is_face(ci.feature)) {
       for (std::size_t j = 0; j < contacts.size() && !dropped; ++j) {
         const MeshContact& cj = contacts[j];
-        if (j == i || cj.overlap <= ci.overlap + tolerance)
+        const bool nearer = cj.overlap > ci.overlap + tolerance;
+        const bool as_near_on_a_lower_feature =
+            cj.overlap >= ci.overlap - tolerance && rank(cj.feature) < rank(ci.feature);
+        if (j == i || !(nearer || as_near_on_a_lower_feature))
           continue;
         const auto [a, b, c] = corners(mesh, cj.triangle);
         const Vec3 on_j = closest_point_on_triangle(ci.point, a, b, c).point;
@@ -215,7 +225,6 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
 
   // Rule 3: one contact per point, faces first, then edges, vertices, then by
   // triangle index.
-  const auto rank = [](TriangleFeature f) { return is_face(f) ? 0 : is_edge(f) ? 1 : 2; };
   std::sort(contacts.begin(), contacts.end(), [&](const MeshContact& x, const MeshContact& y) {
     const int rx = rank(x.feature), ry = rank(y.feature);
     return rx != ry ? rx < ry : x.triangle < y.triangle;

@@ -151,6 +151,22 @@ void Simulation::for_each_moving(Body&& body) {
   }
 }
 
+template <class Body>
+void Simulation::for_each_moving_balanced(Body&& body) {
+  constexpr int kChunk = 64;
+  if (all_moving_) {
+    const std::size_t n = particles_.size();
+#pragma omp for schedule(dynamic, kChunk)
+    for (std::size_t i = 0; i < n; ++i)
+      body(i);
+  } else {
+    const std::size_t count = moving_index_.size();
+#pragma omp for schedule(dynamic, kChunk)
+    for (std::size_t k = 0; k < count; ++k)
+      body(static_cast<std::size_t>(moving_index_[k]));
+  }
+}
+
 void Simulation::kick(double half_dt) {
   ParticleStore& p = particles_;
 #pragma omp parallel if (active_count_ >= kParallelMinParticles)
@@ -546,6 +562,7 @@ void Simulation::rebuild_neighbors() {
     tool_normal_.swap(normal);
     tool_conductance_.swap(conductance);
     tool_element_.swap(element);
+    tool_candidates_.assign(order.size(), ToolCandidates{});  // kept by the old indices
   }
   neighbors_.build(particles_, skin_, &order);
   refresh_moving_index();
@@ -676,7 +693,7 @@ void Simulation::compute_contacts() {
   if (tool_frame) {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kMesh)]);
 #pragma omp parallel if (parallel)
-    for_each_moving([&](std::size_t i) {
+    for_each_moving_balanced([&](std::size_t i) {
       add_tool_contacts(i, *tool_frame, tool_scratch_[omp_get_thread_num()]);
     });
     sum_tool_reaction();
@@ -728,7 +745,7 @@ void Simulation::join_tool() {
   if (tool_scratch_.size() < threads)
     tool_scratch_.resize(threads);
 #pragma omp parallel if (active_count_ >= kParallelMinParticles)
-  for_each_moving(
+  for_each_moving_balanced(
       [&](std::size_t i) { add_tool_contacts(i, frame, tool_scratch_[omp_get_thread_num()]); });
   sum_tool_reaction();
 }
@@ -759,9 +776,26 @@ void Simulation::add_tool_contacts(std::size_t i, const ToolFrame& frame, ToolSc
   }
 
   // Contacts with the mesh in the tool frame, matched to the particle's slots
-  // (drilling/tool_contact_slots.hpp); slots no contact takes are reset.
-  tool.grid().query_sphere(center, radius, scratch.candidates);
-  sphere_mesh_contacts(center, radius, tool.mesh(), scratch.candidates, scratch.contacts);
+  // (drilling/tool_contact_slots.hpp); slots no contact takes are reset. The
+  // candidate triangles are those kept for the particle while its centre
+  // stays near where they were found, else found afresh (and kept).
+  ToolCandidates& kept = tool_candidates_[i];
+  const double margin = kToolCandidateMargin * skin_;
+  const double reuse = kToolCandidateReuse * margin;
+  std::span<const std::uint32_t> candidates;
+  if (kept.count != kNoToolCandidates && norm2(center - kept.center) <= reuse * reuse) {
+    candidates = {kept.triangles.data(), kept.count};
+  } else {
+    tool.grid().query_sphere(center, radius + margin, scratch.candidates);
+    candidates = scratch.candidates;
+    kept.center = center;
+    kept.count = kNoToolCandidates;
+    if (scratch.candidates.size() <= kToolCandidateCapacity) {
+      std::copy(scratch.candidates.begin(), scratch.candidates.end(), kept.triangles.begin());
+      kept.count = static_cast<std::uint8_t>(scratch.candidates.size());
+    }
+  }
+  sphere_mesh_contacts(center, radius, tool.mesh(), candidates, scratch.contacts);
   const std::size_t base = i * kToolSlots;
   scratch.matches.resize(scratch.contacts.size());
   match_tool_slots(std::span<const Vec3, kToolSlots>(tool_normal_.data() + base, kToolSlots),
@@ -1120,6 +1154,7 @@ void Simulation::reset_tool_state() {
   tool_slot_heat_.assign(n * kToolSlots, 0.0);
   tool_reaction_force_.assign(n, Vec3{});
   tool_reaction_torque_.assign(n, Vec3{});
+  tool_candidates_.assign(n, ToolCandidates{});
   tool_->element_heat_w.assign(tool_->element_count(), 0.0);
   tool_force_ = Vec3{};
   tool_torque_ = Vec3{};

@@ -222,9 +222,14 @@ class Simulation {
  private:
   void kick(double half_dt);
   void kick_drift(double half_dt, double dt);  // kick, then drift, in one pass
-  // Calls body(i) for every integrated particle, as an orphaned `omp for`.
+  // Calls body(i) for every integrated particle, as an orphaned `omp for`:
+  // in equal shares per thread, or, for work that only some particles have
+  // (the tool's contacts: those near it, which lie together in the store),
+  // in chunks handed to whichever thread is free.
   template <class Body>
   void for_each_moving(Body&& body);
+  template <class Body>
+  void for_each_moving_balanced(Body&& body);
   // Start of a step: which particles this step integrates (the floor and the
   // sleep flags); a particle that stops being integrated is brought to rest.
   void apply_domain();
@@ -259,6 +264,22 @@ class Simulation {
     std::vector<std::uint32_t> candidates;
     std::vector<MeshContact> contacts;
     std::vector<ToolSlotMatch> matches;
+  };
+  // A particle's candidate triangles of the tool, as a pair list is to its
+  // pairs: the grid's answer for the sphere widened by kToolCandidateMargin
+  // of the skin around `center` (tool frame), kept while the centre stays
+  // within kToolCandidateReuse of that margin of it. The triangles the sphere
+  // can touch are then among them, in the same ascending order, so the
+  // contacts are the same bits as with a query every step. count
+  // kNoToolCandidates: none kept (too many to keep, or forgotten).
+  static constexpr std::size_t kToolCandidateCapacity = 24;
+  static constexpr std::uint8_t kNoToolCandidates = 255;
+  static constexpr double kToolCandidateMargin = 0.5;  // of the skin
+  static constexpr double kToolCandidateReuse = 0.9;   // of the margin: round-off room
+  struct ToolCandidates {
+    Vec3 center;  // m, tool frame
+    std::uint8_t count = kNoToolCandidates;
+    std::array<std::uint32_t, kToolCandidateCapacity> triangles;
   };
   // Tool contacts of particle i into its accumulators, slots and reaction
   // scratch (each particle writes only itself).
@@ -313,6 +334,9 @@ class Simulation {
   std::vector<Vec3> tool_reaction_torque_;
   std::vector<double> tool_slot_heat_;
   std::vector<ToolScratch> tool_scratch_;
+  // Per particle (derived, not in the snapshot; forgotten when the store is
+  // reordered or restored).
+  std::vector<ToolCandidates> tool_candidates_;
   std::array<double, static_cast<int>(Stage::kCount)> stage_seconds_{};
 
   // Dynamic domain and sleeping. Per particle, reordered with the store:
