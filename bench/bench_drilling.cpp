@@ -12,6 +12,12 @@
 // `--state FILE` keeps the warm state in a checkpoint: the first run writes
 // it, later ones with the same scenario and warm fraction read it and skip the
 // warm-up (a deep state of the full paper sample takes tens of minutes).
+// `--timed-set` overrides keys for the timed steps only (keys that leave the
+// sample as it is, such as drilling.domain_below_bit_m): one warm state
+// serves the runs with and without the change. `--run-dir DIR` times the
+// steps from the last checkpoint of a `cryodrill run -o DIR` (its
+// scenario.resolved.toml and checkpoint.ckpt) instead: any depth a run has
+// reached, with no warm-up.
 //
 // Particle-steps per second count every particle, moving or not; `moving`
 // gives the share the integrators moved at the end. Every result line is
@@ -32,6 +38,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "bench_common.hpp"
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/io/checkpoint.hpp"
@@ -45,8 +53,10 @@ namespace {
 struct Options {
   std::filesystem::path scenario;  // empty: the built-in demo
   std::vector<std::string> overrides;
+  std::vector<std::string> timed_overrides;  // for the timed steps only
   double warm_fraction = 0.5;
-  std::filesystem::path state;  // empty: warm up every time
+  std::filesystem::path state;    // empty: warm up every time
+  std::filesystem::path run_dir;  // a run's output: its checkpoint is the warm state
   int steps = 2000;
   std::vector<int> threads_list = {1, 2};
 };
@@ -54,7 +64,8 @@ struct Options {
 void print_usage() {
   fmt::print(
       "usage: bench_drilling [--scenario FILE] [--set KEY=VALUE]... [--warm-fraction F]\n"
-      "                      [--state FILE] [--steps N] [--threads-list 1,2,...]\n");
+      "                      [--state FILE] [--steps N] [--threads-list 1,2,...]\n"
+      "                      [--timed-set KEY=VALUE]... [--run-dir DIR]\n");
 }
 
 // Returns no options when --help was asked for; throws on a bad option.
@@ -66,10 +77,14 @@ std::optional<Options> parse_options(int argc, char** argv) {
           options.scenario = value;
         else if (key == "--set")
           options.overrides.push_back(value);
+        else if (key == "--timed-set")
+          options.timed_overrides.push_back(value);
         else if (key == "--warm-fraction")
           options.warm_fraction = bench::parse_positive_double(key, value);
         else if (key == "--state")
           options.state = value;
+        else if (key == "--run-dir")
+          options.run_dir = value;
         else if (key == "--steps")
           options.steps = bench::parse_int(key, value, 1);
         else if (key == "--threads-list")
@@ -82,6 +97,10 @@ std::optional<Options> parse_options(int argc, char** argv) {
     return std::nullopt;
   if (options.warm_fraction > 1.0)
     throw std::invalid_argument("--warm-fraction must be at most 1");
+  if (!options.run_dir.empty() && (!options.scenario.empty() || !options.state.empty()))
+    throw std::invalid_argument(
+        "--run-dir takes its scenario and state from the run: give "
+        "neither --scenario nor --state");
   return options;
 }
 
@@ -139,14 +158,25 @@ int run(const Options& options) {
              options.steps, omp_get_max_threads(), omp_get_num_procs());
   for (const std::string& o : options.overrides)
     fmt::print("config set {}\n", o);
-  const Scenario loaded =
-      options.scenario.empty()
-          ? load_scenario_string(demo_scenario_toml(), "demo", std::filesystem::current_path(),
-                                 options.overrides)
-          : load_scenario_file(options.scenario, options.overrides);
-  if (!loaded.tool)
-    throw std::runtime_error("the scenario has no [tool]: bench_drilling needs a drilling run");
-  const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cout);
+  for (const std::string& o : options.timed_overrides)
+    fmt::print("config timed_set {}\n", o);
+  const std::filesystem::path scenario_file =
+      options.run_dir.empty() ? options.scenario : options.run_dir / "scenario.resolved.toml";
+  const auto load = [&](const std::vector<std::string>& overrides) {
+    const Scenario loaded = scenario_file.empty()
+                                ? load_scenario_string(demo_scenario_toml(), "demo",
+                                                       std::filesystem::current_path(), overrides)
+                                : load_scenario_file(scenario_file, overrides);
+    if (!loaded.tool)
+      throw std::runtime_error("the scenario has no [tool]: bench_drilling needs a drilling run");
+    return with_prepared_sample(loaded, default_sample_cache(), &std::cout);
+  };
+  const Scenario scenario = load(options.overrides);
+  std::vector<std::string> timed_overrides = options.overrides;
+  timed_overrides.insert(timed_overrides.end(), options.timed_overrides.begin(),
+                         options.timed_overrides.end());
+  const Scenario timed_scenario =
+      options.timed_overrides.empty() ? scenario : load(timed_overrides);
 
   // The warm-up with every thread: drill to the requested share of the feed,
   // then on to a heat update (where a checkpoint would be taken). A state
@@ -155,7 +185,17 @@ int run(const Options& options) {
       fmt::format("{}\nwarm_fraction = {}\n", resolved_toml(scenario), options.warm_fraction));
   const int max_threads = omp_get_max_threads();
   WarmState warm;
-  if (!options.state.empty() && std::filesystem::exists(options.state)) {
+  if (!options.run_dir.empty()) {
+    // The run's checkpoint: its driver state holds the drilling run's among
+    // the run loop's own (sim/run.cpp).
+    const std::filesystem::path checkpoint = options.run_dir / "checkpoint.ckpt";
+    CheckpointHeader header;
+    warm.simulation = read_checkpoint(checkpoint, 0, &header);
+    if (header.label != "run")
+      throw std::runtime_error(checkpoint.string() + ": not written by a run");
+    warm.run = nlohmann::json::parse(header.driver_state).at("drilling").get<std::string>();
+    fmt::print("warm state={} step={}\n", checkpoint.string(), warm.simulation.step_count);
+  } else if (!options.state.empty() && std::filesystem::exists(options.state)) {
     CheckpointHeader header;
     warm.simulation = read_checkpoint(options.state, state_hash, &header);
     warm.run = header.driver_state;
@@ -183,7 +223,7 @@ int run(const Options& options) {
 
   std::vector<TimedRun> runs;
   for (int threads : options.threads_list)
-    runs.push_back(time_steps(scenario, warm, options, threads));
+    runs.push_back(time_steps(timed_scenario, warm, options, threads));
   omp_set_num_threads(max_threads);
 
   bool equal = true;
