@@ -196,9 +196,10 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
   const auto rank = [](TriangleFeature f) { return is_face(f) ? 0 : is_edge(f) ? 1 : 2; };
 
   // Rule 2: an edge or vertex contact at q is dropped when another touched
-  // triangle contains q and comes nearer the centre. Dropped entries are swapped
-  // behind `live`; every test reads all entries, so the order of the decisions
-  // does not matter.
+  // triangle contains q and comes nearer the centre, or as near on a lower
+  // feature (face < edge < vertex). Dropped entries are swapped behind
+  // `live`; every test reads all entries, so the order of the decisions does
+  // not matter (the nearest, lowest contact at a point is never dropped).
   std::size_t live = contacts.size();
   for (std::size_t i = 0; i < live;) {
     const MeshContact& ci = contacts[i];
