@@ -107,7 +107,7 @@ TEST(HertzImpact, RestitutionHoldsAtTheStepsOfThePaperCases) {
   // instant of touching and of parting by up to a step, so coarse contacts
   // do not give e to the 2 % of the resolved test above; at 0.2 the error is
   // 1-3 %, at 0.4 4-5 % (measured: e = 0.487, 0.491 and 0.477, 0.481), and
-  // the reduced drilling case moved by under 0.1 C at the bit between the two.
+  // the reduced drilling case moved by 0.07-0.11 C at the bit between the two.
   for (double fraction : {0.2, 0.4}) {
     for (double speed : {0.38, 1.0}) {
       const ImpactResult r = head_on(0.5, speed, 0.0, fraction);
