@@ -2,5 +2,5 @@ file(GLOB CRYODRILL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 foreach(source ${CRYODRILL_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE cryodrill nlohmann_json::nlohmann_json)
+  target_link_libraries(${name} PRIVATE cryodrill)
 endforeach()

@@ -38,14 +38,13 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "bench_common.hpp"
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/run.hpp"
 
 namespace cryodrill {
 namespace {
@@ -153,15 +152,15 @@ TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Optio
 }
 
 int run(const Options& options) {
+  const std::filesystem::path scenario_file =
+      options.run_dir.empty() ? options.scenario : options.run_dir / "scenario.resolved.toml";
   fmt::print("config scenario={} warm_fraction={} steps={} max_threads={} procs={}\n",
-             options.scenario.empty() ? "demo" : options.scenario.string(), options.warm_fraction,
+             scenario_file.empty() ? "demo" : scenario_file.string(), options.warm_fraction,
              options.steps, omp_get_max_threads(), omp_get_num_procs());
   for (const std::string& o : options.overrides)
     fmt::print("config set {}\n", o);
   for (const std::string& o : options.timed_overrides)
     fmt::print("config timed_set {}\n", o);
-  const std::filesystem::path scenario_file =
-      options.run_dir.empty() ? options.scenario : options.run_dir / "scenario.resolved.toml";
   const auto load = [&](const std::vector<std::string>& overrides) {
     const Scenario loaded = scenario_file.empty()
                                 ? load_scenario_string(demo_scenario_toml(), "demo",
@@ -186,15 +185,10 @@ int run(const Options& options) {
   const int max_threads = omp_get_max_threads();
   WarmState warm;
   if (!options.run_dir.empty()) {
-    // The run's checkpoint: its driver state holds the drilling run's among
-    // the run loop's own (sim/run.cpp).
-    const std::filesystem::path checkpoint = options.run_dir / "checkpoint.ckpt";
-    CheckpointHeader header;
-    warm.simulation = read_checkpoint(checkpoint, 0, &header);
-    if (header.label != "run")
-      throw std::runtime_error(checkpoint.string() + ": not written by a run");
-    warm.run = nlohmann::json::parse(header.driver_state).at("drilling").get<std::string>();
-    fmt::print("warm state={} step={}\n", checkpoint.string(), warm.simulation.step_count);
+    RunCheckpoint checkpoint = read_run_checkpoint(options.run_dir);
+    warm = {std::move(checkpoint.snapshot), std::move(checkpoint.drilling_state)};
+    fmt::print("warm state={} step={}\n", (options.run_dir / "checkpoint.ckpt").string(),
+               warm.simulation.step_count);
   } else if (!options.state.empty() && std::filesystem::exists(options.state)) {
     CheckpointHeader header;
     warm.simulation = read_checkpoint(options.state, state_hash, &header);

@@ -672,16 +672,24 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   return run_directory(scenario, options, std::nullopt, {});
 }
 
-RunReport resume_run(const RunOptions& options) {
-  const std::filesystem::path& dir = options.output_dir;
-  const Scenario scenario = load_scenario_file(dir / "scenario.resolved.toml");
+RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir) {
+  RunCheckpoint c;
+  c.scenario = load_scenario_file(dir / "scenario.resolved.toml");
   CheckpointHeader header;
-  SimulationSnapshot snapshot =
-      read_checkpoint(dir / "checkpoint.ckpt", run_settings_hash(scenario), &header);
+  c.snapshot = read_checkpoint(dir / "checkpoint.ckpt", run_settings_hash(c.scenario), &header);
   if (header.label != "run")
     throw CheckpointError(fmt::format("{}: written by \"{}\", not by a run",
                                       (dir / "checkpoint.ckpt").string(), header.label));
-  return run_directory(scenario, options, std::move(snapshot), header.driver_state);
+  c.driver_state = std::move(header.driver_state);
+  const json saved = json::parse(c.driver_state);
+  if (saved.contains("drilling"))
+    c.drilling_state = saved.at("drilling").get<std::string>();
+  return c;
+}
+
+RunReport resume_run(const RunOptions& options) {
+  RunCheckpoint c = read_run_checkpoint(options.output_dir);
+  return run_directory(c.scenario, options, std::move(c.snapshot), c.driver_state);
 }
 
 }  // namespace cryodrill

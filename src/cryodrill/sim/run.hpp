@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <string>
 
 #include "cryodrill/scenario/settings.hpp"
 #include "cryodrill/sim/simulation.hpp"
@@ -51,6 +52,18 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
 // never stopped. Throws CheckpointError for a missing, damaged or foreign
 // checkpoint.
 RunReport resume_run(const RunOptions& options);
+
+// The last checkpoint of a run directory (checkpoint.ckpt, checked against
+// scenario.resolved.toml as resume_run checks it): the scenario, the
+// simulation's state, the run loop's own state (JSON text) and, for a
+// drilling run, the DrillingRun's state within it (empty otherwise).
+struct RunCheckpoint {
+  Scenario scenario;
+  SimulationSnapshot snapshot;
+  std::string driver_state;
+  std::string drilling_state;
+};
+RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir);
 
 // The header of timeseries.csv (units in every name).
 const std::vector<std::string>& timeseries_columns();
