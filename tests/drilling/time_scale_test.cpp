@@ -80,7 +80,9 @@ struct Result {
 };
 
 Result run(double time_scale, double particle_temperature_c = -150.0) {
-  const fs::path dir = test::scratch_dir(fmt::format("time_scale_{}", time_scale));
+  // One folder per case: the tests of this file may run at the same time.
+  const fs::path dir =
+      test::scratch_dir(fmt::format("time_scale_{}_{}", time_scale, particle_temperature_c));
   const Scenario s =
       load_scenario_string(scenario(time_scale, particle_temperature_c), "case.toml", dir);
   run_scenario(s, {dir / "run"});
