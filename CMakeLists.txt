@@ -27,8 +27,11 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # reproducible: no fused multiply-add contraction, no fast-math.
 # -fno-math-errno changes no value (sqrt is correctly rounded either way); it
 # lets sqrt compile to one instruction instead of a call guarded for errno.
+# -fno-trapping-math changes no value either (no code here traps on a
+# floating-point exception); it lets the compiler compute both sides of a
+# select, which the vectorized contact law (contact/contact_batch.cpp) needs.
 add_library(cryodrill_options INTERFACE)
-target_compile_options(cryodrill_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno
+target_compile_options(cryodrill_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno -fno-trapping-math
                                                    $<$<BOOL:${CRYODRILL_WERROR}>:-Werror>
                                                    $<$<BOOL:${CRYODRILL_NATIVE}>:-march=native>)
 if(CRYODRILL_SANITIZE)

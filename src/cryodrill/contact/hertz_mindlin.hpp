@@ -3,8 +3,12 @@
 // constant-directional-torque rolling resistance. A pure function: it takes the
 // two bodies' relative kinematics and the pair's constants and returns forces;
 // the caller owns the contact history and applies the results. Always inlined,
-// so the pair loop compiles into one kernel (left to itself, GCC keeps it a
-// call that returns the result through memory: a third of the contact stage).
+// so each caller compiles into one kernel (left to itself, GCC keeps it a call
+// that returns the result through memory: a third of the contact stage).
+// Written without branches, so that ContactBatch's loop over many contacts
+// vectorizes: every choice is a select of values computed either way. (The
+// Vec3 locals that are not const are so because GCC 12 keeps a const
+// aggregate in memory, which stops the vectorizer.)
 //
 // References: Hertz (1882); Mindlin & Deresiewicz (1953); damping after Tsuji,
 // Tanaka & Ishida (1992), Powder Technol. 71:239, doi:10.1016/0032-5910(92)88030-L,
@@ -40,6 +44,11 @@ struct ContactResult {
   double contact_radius = 0.0;        // m, a = sqrt(R* overlap) = (3 F_el R* / (4 E*))^(1/3)
 };
 
+// a or b, component by component (a select the vectorizer can keep branch-free).
+[[gnu::always_inline]] inline Vec3 choose(bool take_a, Vec3 a, Vec3 b) {
+  return {take_a ? a.x : b.x, take_a ? a.y : b.y, take_a ? a.z : b.z};
+}
+
 // 2 sqrt(5/6): the Tsuji damping prefactor for Hertz contacts.
 inline constexpr double kDampingPrefactor = 1.8257418583505538;
 
@@ -51,7 +60,6 @@ inline constexpr double kDampingPrefactor = 1.8257418583505538;
                                                           const PairConstants& pair,
                                                           const Vec3& tangential_displacement,
                                                           double dt_s) {
-  ContactResult out;
   const Vec3& n = contact.normal;
   const double overlap = contact.overlap;
 
@@ -59,7 +67,6 @@ inline constexpr double kDampingPrefactor = 1.8257418583505538;
   const double a = std::sqrt(contact.effective_radius * overlap);
   const double normal_stiffness = 2.0 * pair.effective_youngs_pa * a;
   const double tangential_stiffness = 8.0 * pair.effective_shear_pa * a;
-  out.contact_radius = a;
 
   // Normal force: Hertz spring F = 4/3 E* a d plus a dashpot that opposes the
   // normal relative velocity (beta <= 0, so the coefficient is >= 0). The total
@@ -67,56 +74,57 @@ inline constexpr double kDampingPrefactor = 1.8257418583505538;
   const double normal_speed = dot(contact.relative_velocity, n);
   const double normal_damping =
       -kDampingPrefactor * pair.damping_beta * std::sqrt(normal_stiffness * contact.effective_mass);
-  out.normal_elastic_force = 4.0 / 3.0 * pair.effective_youngs_pa * a * overlap;
-  const double normal_force = out.normal_elastic_force - normal_damping * normal_speed;
+  const double normal_elastic_force = 4.0 / 3.0 * pair.effective_youngs_pa * a * overlap;
+  const double normal_force = normal_elastic_force - normal_damping * normal_speed;
 
   // Tangential history: rotate the stored spring into the current tangent plane
   // (keeping its length), then add this step's tangential displacement.
   const Vec3 tangential_velocity = contact.relative_velocity - normal_speed * n;
   Vec3 spring = tangential_displacement;
   const double old_length2 = norm2(spring);
-  if (old_length2 > 0.0) {
-    spring -= dot(spring, n) * n;
-    const double new_length2 = norm2(spring);
-    if (new_length2 > 0.0)
-      spring *= std::sqrt(old_length2 / new_length2);
-  }
+  const Vec3 projected = spring - dot(spring, n) * n;
+  const double new_length2 = norm2(projected);
+  // (Each quotient and root is taken whether or not it is used, and a
+  // degenerate one, of a zero length, is then not chosen.)
+  const double stretch_root = std::sqrt(old_length2 / new_length2);
+  const double stretch = new_length2 > 0.0 ? stretch_root : 1.0;
+  spring = choose(old_length2 > 0.0, projected * stretch, spring);
   spring += tangential_velocity * dt_s;
 
   // Tangential force: spring plus dashpot, capped by Coulomb friction. When
   // sliding, the spring is truncated so spring + dashpot equals the cap.
   // gamma_t = -2 sqrt(5/6) beta sqrt(S_t m*) = gamma_n sqrt(S_t/S_n).
   const double tangential_damping = normal_damping * pair.stiffness_ratio_sqrt;
-  Vec3 tangential_force = -tangential_stiffness * spring - tangential_damping * tangential_velocity;
+  const Vec3 trial_force =
+      -tangential_stiffness * spring - tangential_damping * tangential_velocity;
   const double friction_cap = pair.friction * std::max(normal_force, 0.0);
-  const double tangential_magnitude2 = norm2(tangential_force);
-  if (tangential_magnitude2 > friction_cap * friction_cap) {
-    const double scale =
-        tangential_magnitude2 > 0.0 ? friction_cap / std::sqrt(tangential_magnitude2) : 0.0;
-    tangential_force *= scale;
-    spring = tangential_stiffness > 0.0
-                 ? -1.0 / tangential_stiffness *
-                       (tangential_force + tangential_damping * tangential_velocity)
-                 : Vec3{};
-  }
-  out.tangential_displacement = spring;
-  out.tangential_force = tangential_force;
-  out.force = normal_force * n + tangential_force;
+  const double tangential_magnitude2 = norm2(trial_force);
+  const bool sliding = tangential_magnitude2 > friction_cap * friction_cap;
+  const double cap_quotient = friction_cap / std::sqrt(tangential_magnitude2);
+  const double cap_scale = tangential_magnitude2 > 0.0 ? cap_quotient : 0.0;
+  Vec3 tangential_force = choose(sliding, trial_force * cap_scale, trial_force);
+  const Vec3 truncated_spring = choose(
+      tangential_stiffness > 0.0,
+      -1.0 / tangential_stiffness * (tangential_force + tangential_damping * tangential_velocity),
+      Vec3{});
+  Vec3 updated_spring = choose(sliding, truncated_spring, spring);
 
   // Rolling resistance (constant directional torque): |M_r| = mu_r R* F_el,
   // opposing the relative rolling rotation (the part of omega_i - omega_j
   // perpendicular to the normal; twisting is not resisted).
-  if (pair.rolling_friction > 0.0) {
-    const Vec3& spin = contact.relative_angular_velocity;
-    const Vec3 rolling = spin - dot(spin, n) * n;
-    const double rolling2 = norm2(rolling);
-    if (rolling2 > 0.0) {
-      const double magnitude =
-          pair.rolling_friction * contact.effective_radius * out.normal_elastic_force;
-      out.rolling_torque = -(magnitude / std::sqrt(rolling2)) * rolling;
-    }
-  }
-  return out;
+  const Vec3& spin = contact.relative_angular_velocity;
+  const Vec3 rolling = spin - dot(spin, n) * n;
+  const double rolling2 = norm2(rolling);
+  const double magnitude = pair.rolling_friction * contact.effective_radius * normal_elastic_force;
+  const bool resisted = (pair.rolling_friction > 0.0) & (rolling2 > 0.0);
+  Vec3 rolling_torque = choose(resisted, -(magnitude / std::sqrt(rolling2)) * rolling, Vec3{});
+
+  return {.force = normal_force * n + tangential_force,
+          .tangential_force = tangential_force,
+          .rolling_torque = rolling_torque,
+          .tangential_displacement = updated_spring,
+          .normal_elastic_force = normal_elastic_force,
+          .contact_radius = a};
 }
 
 }  // namespace cryodrill

@@ -44,6 +44,10 @@ struct ParticleStore;
 
 class NeighborList {
  public:
+  struct NoEndSlab {
+    void operator()() const {}
+  };
+
   // Builds the list for the current positions, carrying over the tangential
   // history of every pair that was already listed. If the particles were
   // reordered since the last build, `previous_index[k]` is the index that
@@ -61,10 +65,11 @@ class NeighborList {
   std::uint64_t build_count() const { return build_count_; }
 
   // Calls visit(i, j, pair_index) for every pair, slab by slab: first all even
-  // slabs in parallel, then all odd slabs. Must be called inside an OpenMP
-  // parallel region (it uses orphaned `omp for`); outside one it runs serially.
-  template <class Visit>
-  void for_each_pair(Visit&& visit) const;
+  // slabs in parallel, then all odd slabs, and end_slab() after each slab on
+  // the thread that visited it. Must be called inside an OpenMP parallel
+  // region (it uses orphaned `omp for`); outside one it runs serially.
+  template <class Visit, class EndSlab = NoEndSlab>
+  void for_each_pair(Visit&& visit, EndSlab&& end_slab = {}) const;
 
   // Selects the pairs with flagged[i] or flagged[j] (one flag per particle).
   // A build clears the selection; select again after it.
@@ -72,8 +77,9 @@ class NeighborList {
   std::size_t selected_pair_count() const { return selected_pairs_; }
   // As for_each_pair, over the selected pairs only, in the same order.
   // `flagged` must be the flags the selection was made with.
-  template <class Visit>
-  void for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit) const;
+  template <class Visit, class EndSlab = NoEndSlab>
+  void for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
+                              EndSlab&& end_slab = {}) const;
 
   // The complete list, for checkpoints: restoring a snapshot gives the same
   // pairs in the same order, so a restarted run sums in the same order.
@@ -113,8 +119,8 @@ class NeighborList {
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> chunk_pairs_;
 };
 
-template <class Visit>
-void NeighborList::for_each_pair(Visit&& visit) const {
+template <class Visit, class EndSlab>
+void NeighborList::for_each_pair(Visit&& visit, EndSlab&& end_slab) const {
   const int slabs = slab_count();
   for (int parity = 0; parity < 2; ++parity) {
 #pragma omp for schedule(dynamic, 1)
@@ -124,13 +130,14 @@ void NeighborList::for_each_pair(Visit&& visit) const {
         for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
           visit(i, partner_[p], p);
       }
+      end_slab();
     }
   }
 }
 
-template <class Visit>
-void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged,
-                                          Visit&& visit) const {
+template <class Visit, class EndSlab>
+void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
+                                          EndSlab&& end_slab) const {
   const int slabs = static_cast<int>(selected_start_.size()) - 1;
   for (int parity = 0; parity < 2; ++parity) {
 #pragma omp for schedule(dynamic, 1)
@@ -142,6 +149,7 @@ void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged,
           if (row_flagged || flagged[partner_[p]] != 0)
             visit(i, partner_[p], p);
       }
+      end_slab();
     }
   }
 }

@@ -585,7 +585,11 @@ void Simulation::compute_contacts() {
   // particle moving) a pair has at least one moving particle (the selection);
   // a still one acts as an immovable body: it gets no force, the moving one
   // has the effective mass of a contact with a wall, and a sleeper within the
-  // skin of a fast particle is asked to wake.
+  // skin of a fast particle is asked to wake. A touching pair goes into its
+  // thread's batch, whose contacts get the law together (apply_pair_batch)
+  // when it is full and at the end of each slab.
+  if (pair_batches_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    pair_batches_.resize(omp_get_max_threads());
   const bool wake_requests = !wake_.empty();
   if (wake_requests && wake_requests_.size() < static_cast<std::size_t>(omp_get_max_threads()))
     wake_requests_.resize(omp_get_max_threads());
@@ -630,21 +634,21 @@ void Simulation::compute_contacts() {
     c.effective_mass = (move_i && move_j) ? p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j])
                                           : (move_i ? p.mass[i] : p.mass[j]);
     const PairConstants& pair_constants = materials_.pair(p.material[i], p.material[j]);
-    const ContactResult r = hertz_mindlin(c, pair_constants, neighbors_.tangential[pair], dt);
-    neighbors_.tangential[pair] = r.tangential_displacement;
-    neighbors_.conductance[pair] =
-        contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius);
-    // Torque of the tangential force about each centre: (contact - x) x F.
-    const Vec3 moment = cross(c.normal, r.tangential_force);
-    if (move_i) {
-      p.force[i] += r.force;
-      p.torque[i] += r.rolling_torque - arm_i * moment;
-    }
-    if (move_j) {
-      p.force[j] -= r.force;
-      p.torque[j] -= r.rolling_torque + arm_j * moment;
-    }
+    PairBatch& batch = pair_batches_[omp_get_thread_num()];
+    const std::size_t k = batch.contacts.add(c, pair_constants, neighbors_.tangential[pair]);
+    batch.first[k] = i;
+    batch.second[k] = j;
+    batch.pair[k] = pair;
+    batch.move_first[k] = move_i;
+    batch.move_second[k] = move_j;
+    batch.arm_first[k] = arm_i;
+    batch.arm_second[k] = arm_j;
+    batch.conductivity[k] = pair_constants.conductivity_w_mk;
+    if (batch.contacts.full())
+      apply_pair_batch(batch);
   };
+  // A slab's last pairs are applied before its thread takes another slab.
+  auto end_slab = [&] { apply_pair_batch(pair_batches_[omp_get_thread_num()]); };
 
   // Three parallel passes, so that the tool's part is timed on its own; each
   // particle sums gravity, its walls, the tool and its pairs in that order.
@@ -705,18 +709,47 @@ void Simulation::compute_contacts() {
 #pragma omp parallel if (parallel)
   {
     if (all_moving_) {
-      neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
-        pair_contact(i, j, pair, std::true_type{});
-      });
+      neighbors_.for_each_pair(
+          [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+            pair_contact(i, j, pair, std::true_type{});
+          },
+          end_slab);
     } else {
-      neighbors_.for_each_selected_pair(moving_,
-                                        [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
-                                          pair_contact(i, j, pair, std::false_type{});
-                                        });
+      neighbors_.for_each_selected_pair(
+          moving_,
+          [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+            pair_contact(i, j, pair, std::false_type{});
+          },
+          end_slab);
     }
   }
 
   evaluated_pairs_ = all_moving_ ? neighbors_.pair_count() : neighbors_.selected_pair_count();
+}
+
+void Simulation::apply_pair_batch(PairBatch& batch) {
+  ContactBatch& b = batch.contacts;
+  b.evaluate(time_step_);
+  ParticleStore& p = particles_;
+  for (std::size_t k = 0; k < b.size; ++k) {
+    const std::uint32_t i = batch.first[k], j = batch.second[k];
+    neighbors_.tangential[batch.pair[k]] = b.spring.get(k);
+    neighbors_.conductance[batch.pair[k]] =
+        contact_conductance(batch.conductivity[k], b.contact_radius[k]);
+    // Torque of the tangential force about each centre: (contact - x) x F.
+    const Vec3 force = b.force.get(k);
+    const Vec3 rolling_torque = b.rolling_torque.get(k);
+    const Vec3 moment = cross(b.normal.get(k), b.tangential_force.get(k));
+    if (batch.move_first[k]) {
+      p.force[i] += force;
+      p.torque[i] += rolling_torque - batch.arm_first[k] * moment;
+    }
+    if (batch.move_second[k]) {
+      p.force[j] -= force;
+      p.torque[j] -= rolling_torque + batch.arm_second[k] * moment;
+    }
+  }
+  b.size = 0;
 }
 
 void Simulation::sum_tool_reaction() {

@@ -38,6 +38,7 @@
 #include <span>
 #include <vector>
 
+#include "cryodrill/contact/contact_batch.hpp"
 #include "cryodrill/contact/wall.hpp"
 #include "cryodrill/drilling/tool_body.hpp"
 #include "cryodrill/drilling/tool_contact_slots.hpp"
@@ -259,6 +260,18 @@ class Simulation {
   void update_neighbors();
   void rebuild_neighbors();  // sorts the store in space (large beds), then builds the list
   void compute_contacts();
+  // Touching particle pairs of one thread, gathered for the contact law in a
+  // batch and then applied in the order they were gathered (so that each
+  // particle sums its pairs as one pair at a time would): the batch's
+  // contacts and, per contact, what applying it needs.
+  struct PairBatch {
+    ContactBatch contacts;
+    std::array<std::uint32_t, ContactBatch::kCapacity> first, second, pair;
+    std::array<bool, ContactBatch::kCapacity> move_first, move_second;
+    std::array<double, ContactBatch::kCapacity> arm_first, arm_second;  // m, centre to contact
+    std::array<double, ContactBatch::kCapacity> conductivity;           // W/(m K)
+  };
+  void apply_pair_batch(PairBatch& batch);
   // Buffers of one thread for the tool contacts (reused, so warm steps do not allocate).
   struct ToolScratch {
     std::vector<std::uint32_t> candidates;
@@ -334,6 +347,7 @@ class Simulation {
   std::vector<Vec3> tool_reaction_torque_;
   std::vector<double> tool_slot_heat_;
   std::vector<ToolScratch> tool_scratch_;
+  std::vector<PairBatch> pair_batches_;  // one per thread
   // Per particle (derived, not in the snapshot; forgotten when the store is
   // reordered or restored).
   std::vector<ToolCandidates> tool_candidates_;
