@@ -44,6 +44,7 @@ struct ParticleStore;
 
 class NeighborList {
  public:
+  // The pair passes' default end_slab: nothing to do after a slab.
   struct NoEndSlab {
     void operator()() const {}
   };
