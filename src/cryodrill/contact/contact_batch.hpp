@@ -1,11 +1,13 @@
 // ContactBatch: up to kCapacity contacts' inputs and outputs of the contact law
 // as structure-of-arrays, evaluated in one loop.
 //
-// The pair loop spends most of its time in the law's chain of square roots and
-// divisions, one contact after the other. Gathered into a batch, the law runs
-// on several contacts at once: evaluate() is a loop with no branch and no
+// The law is a chain of square roots and divisions that, one contact after
+// the other, each contact waits out. Gathered into a batch, the law runs on
+// several contacts at once: evaluate() is a loop with no branch and no
 // indirect load, which the compiler vectorizes (and which is compiled for AVX2
-// as well, picked at run time). Each contact gets the same bits as
+// as well, picked at run time). What the pair loop spends beyond the law
+// (finding the touching pairs, loading their state, applying the results) is
+// the caller's and stays scalar; docs/speed.md measures both. Each contact gets the same bits as
 // hertz_mindlin() gives it alone: the loop calls it, and vector lanes round
 // as scalars do (no contraction into fused multiply-adds, see CMakeLists.txt).
 #pragma once
