@@ -10,10 +10,10 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
-#include "cryodrill/sim/build.hpp"
-#include "cryodrill/sim/run.hpp"
+#include "cryodrill/scenario/build.hpp"
 
 namespace cryodrill::cli {
 

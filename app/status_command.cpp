@@ -1,5 +1,5 @@
 // cryodrill status: where a run directory's run stands, read without
-// disturbing it (sim/run_status.hpp: no lock, nothing written).
+// disturbing it (driver/run_status.hpp: no lock, nothing written).
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 
@@ -12,8 +12,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "cryodrill/sim/run_eta.hpp"
-#include "cryodrill/sim/run_status.hpp"
+#include "cryodrill/driver/run_eta.hpp"
+#include "cryodrill/driver/run_status.hpp"
 
 namespace cryodrill::cli {
 

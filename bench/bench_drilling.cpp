@@ -40,11 +40,11 @@
 
 #include "bench_common.hpp"
 #include "cryodrill/drilling/drilling_scenario.hpp"
-#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 namespace {

@@ -9,9 +9,9 @@
 #include <map>
 #include <string>
 
+#include "cryodrill/driver/run.hpp"
+#include "cryodrill/driver/run_status.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
-#include "cryodrill/sim/run_status.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 

@@ -16,9 +16,9 @@
 #include <string>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 

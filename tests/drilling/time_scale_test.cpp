@@ -11,10 +11,10 @@
 #include <numbers>
 #include <string>
 
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/ice/sublimation.hpp"
 #include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
 #include "support/cli.hpp"
 
 namespace cryodrill {

@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <numbers>
 
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/mesh/auger.hpp"
 #include "cryodrill/particles/random_insertion.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 #include "support/fixtures.hpp"
 
 namespace cryodrill {

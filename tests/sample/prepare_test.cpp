@@ -15,11 +15,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/bed_measures.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/sample/zone_sizes.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 namespace {

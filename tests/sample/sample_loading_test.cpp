@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <string>
 
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/sample_particles.hpp"
+#include "cryodrill/scenario/build.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 namespace {

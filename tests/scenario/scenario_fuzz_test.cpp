@@ -29,8 +29,9 @@
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/materials/material_table.hpp"
 #include "cryodrill/particles/particle_store.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
+#include "cryodrill/scenario/build.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/build.hpp"
 
 namespace cryodrill {
 namespace {

@@ -23,11 +23,11 @@
 #include <string>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/sample/sample_particles.hpp"
+#include "cryodrill/scenario/build.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 #include "support/mixed_bed.hpp"

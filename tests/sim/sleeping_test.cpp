@@ -11,7 +11,7 @@
 #include <optional>
 #include <vector>
 
-#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/tool/tool_body.hpp"
 #include "support/fixtures.hpp"
 #include "support/mixed_bed.hpp"
 

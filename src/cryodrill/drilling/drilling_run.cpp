@@ -11,11 +11,11 @@
 #include <string>
 #include <utility>
 
+#include "cryodrill/math/units.hpp"
+
 namespace cryodrill {
 
 namespace {
-
-constexpr double kCelsiusOffset = 273.15;
 
 const DrillingSettings& validated(const DrillingSettings& settings) {
   validate(settings);
@@ -363,7 +363,7 @@ void DrillingRun::write_rows(bool force) {
     drilling_csv_->add_row(drilling);
     std::vector<double> thermal = {now, depth_mm};
     for (std::size_t e : settings_.measurement_elements)
-      thermal.push_back(temperatures[e] - kCelsiusOffset);
+      thermal.push_back(temperatures[e] - kCelsiusToKelvin);
     thermal_csv_->add_row(thermal);
     const DrillingEnergy energy_now = energy();
     energy_csv_->add_row({now, energy_now.source_j, energy_now.soil_exchange_j,
@@ -375,7 +375,7 @@ void DrillingRun::write_rows(bool force) {
   if (elements) {
     std::vector<double> row = {now};
     for (double t : temperatures)
-      row.push_back(t - kCelsiusOffset);
+      row.push_back(t - kCelsiusToKelvin);
     elements_csv_->add_row(row);
   }
 }

@@ -34,11 +34,11 @@
 #include <span>
 #include <vector>
 
-#include "cryodrill/drilling/drilling_settings.hpp"
-#include "cryodrill/drilling/tool_body.hpp"
 #include "cryodrill/io/csv_table.hpp"
+#include "cryodrill/scenario/drilling_settings.hpp"
 #include "cryodrill/sim/simulation.hpp"
 #include "cryodrill/thermal/tool_rod.hpp"
+#include "cryodrill/tool/tool_body.hpp"
 
 namespace cryodrill {
 

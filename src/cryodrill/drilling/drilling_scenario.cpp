@@ -11,7 +11,7 @@
 #include "cryodrill/io/vtk_writer.hpp"
 #include "cryodrill/mesh/auger.hpp"
 #include "cryodrill/mesh/stl.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
 
 namespace cryodrill {
 

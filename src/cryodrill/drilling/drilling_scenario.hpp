@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "cryodrill/drilling/drilling_run.hpp"
-#include "cryodrill/drilling/tool_body.hpp"
 #include "cryodrill/mesh/triangle_mesh.hpp"
 #include "cryodrill/scenario/settings.hpp"
+#include "cryodrill/tool/tool_body.hpp"
 
 namespace cryodrill {
 

@@ -19,8 +19,9 @@
 #include "cryodrill/io/atomic_file.hpp"
 #include "cryodrill/plot/line_chart.hpp"
 #include "cryodrill/sample/prepare.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
+#include "cryodrill/scenario/build.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/build.hpp"
 
 namespace cryodrill {
 

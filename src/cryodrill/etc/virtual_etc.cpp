@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "cryodrill/sample/sample_loading.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/scenario/build.hpp"
 
 namespace cryodrill {
 

@@ -21,8 +21,8 @@
 #include <fmt/format.h>
 
 #include "cryodrill/materials/material_table.hpp"
+#include "cryodrill/math/units.hpp"
 #include "cryodrill/particles/particle_store.hpp"
-#include "cryodrill/scenario/settings.hpp"
 
 namespace cryodrill {
 

@@ -12,8 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "cryodrill/math/units.hpp"
 #include "cryodrill/particles/particle_store.hpp"
-#include "cryodrill/scenario/settings.hpp"
 
 namespace cryodrill {
 

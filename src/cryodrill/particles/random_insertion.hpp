@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cryodrill/math/vec3.hpp"
-#include "cryodrill/scenario/settings.hpp"
+#include "cryodrill/particles/region.hpp"
 
 namespace cryodrill {
 

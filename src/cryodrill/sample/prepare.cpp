@@ -11,11 +11,11 @@
 #include <stdexcept>
 
 #include "cryodrill/io/atomic_file.hpp"
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/sample/bed_filling.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/scenario/build.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 

@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <ostream>
 
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/prepare.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 

@@ -7,9 +7,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "cryodrill/io/checkpoint.hpp"
 #include "cryodrill/sample/sample_particles.hpp"
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/scenario/build.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 
@@ -113,6 +113,12 @@ Simulation simulation_from_sample(const Scenario& scenario) {
   snapshot.wall_heat_j = 0.0;
   sim.restore(std::move(snapshot));
   return sim;
+}
+
+Simulation build_simulation(const Scenario& scenario) {
+  if (scenario.sample && !scenario.sample->from.empty())
+    return simulation_from_sample(scenario);
+  return simulation_from_particles(scenario);
 }
 
 }  // namespace cryodrill

@@ -7,7 +7,7 @@
 // checked: for every particle material, its density, shear modulus and
 // Poisson ratio, and for every pair of particle materials, its friction,
 // restitution and rolling friction. Those are written as TOML
-// (sample_mechanics_toml) and hashed with io/checkpoint.hpp's settings_hash();
+// (sample_mechanics_toml) and hashed with sim/checkpoint.hpp's settings_hash();
 // the checkpoint header keeps the hash and sample_report.json the text.
 //
 // Loading. The particles (positions, velocities, temperatures) and the
@@ -39,5 +39,9 @@ std::uint64_t sample_settings_hash(const Scenario& scenario,
 // bad or mismatched checkpoint, std::runtime_error for a missing material or
 // interaction.
 Simulation simulation_from_sample(const Scenario& scenario);
+
+// The simulation of any checked scenario: simulation_from_sample() with
+// [sample] from, scenario/build.hpp's simulation_from_particles() otherwise.
+Simulation build_simulation(const Scenario& scenario);
 
 }  // namespace cryodrill

@@ -13,15 +13,15 @@
 #include <utility>
 #include <vector>
 
-#include "cryodrill/drilling/drilling_settings.hpp"
 #include "cryodrill/ice/sublimation.hpp"
+#include "cryodrill/math/units.hpp"
 #include "cryodrill/math/vec3.hpp"
 #include "cryodrill/mesh/auger.hpp"
+#include "cryodrill/particles/region.hpp"
+#include "cryodrill/scenario/drilling_settings.hpp"
 #include "cryodrill/sim/sleep_settings.hpp"
 
 namespace cryodrill {
-
-constexpr double kCelsiusToKelvin = 273.15;
 
 struct SimulationSettings {
   double duration_s = 5.0;
@@ -80,18 +80,6 @@ struct WallSettings {
   double radius_m = 0.035;  // cylinder: particles are kept inside
   std::string material;
   std::optional<double> temperature_k;  // omitted: adiabatic wall
-};
-
-enum class RegionType { kCylinder, kBox };
-
-struct RegionSettings {
-  RegionType type = RegionType::kCylinder;
-  double center_x_m = 0.0;  // cylinder
-  double center_y_m = 0.0;
-  double radius_m = 0.03;
-  Vec3 min_m = {0.0, 0.0,
-                0.0};  // box corners; cylinder uses min_m.z / max_m.z as z_min_m / z_max_m
-  Vec3 max_m = {0.0, 0.0, 0.05};
 };
 
 struct GenerateSettings {

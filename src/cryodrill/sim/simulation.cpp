@@ -809,7 +809,7 @@ void Simulation::add_tool_contacts(std::size_t i, const ToolFrame& frame, ToolSc
   }
 
   // Contacts with the mesh in the tool frame, matched to the particle's slots
-  // (drilling/tool_contact_slots.hpp); slots no contact takes are reset. The
+  // (tool/tool_contact_slots.hpp); slots no contact takes are reset. The
   // candidate triangles are those kept for the particle while its centre
   // stays near where they were found, else found afresh (and kept).
   ToolCandidates& kept = tool_candidates_[i];

@@ -21,7 +21,7 @@
 // contact, on the conductance each pair had when it was last evaluated.
 // docs/model.md gives the rules and why they differ from the paper's.
 //
-// The tool (optional, drilling/tool_body.hpp) is a rigid body moved by the
+// The tool (optional, tool/tool_body.hpp) is a rigid body moved by the
 // caller: set its pose before each step. A Simulation without one does no
 // per-particle tool work at all and gives the same bits as before it existed.
 //
@@ -40,12 +40,12 @@
 
 #include "cryodrill/contact/contact_batch.hpp"
 #include "cryodrill/contact/wall.hpp"
-#include "cryodrill/drilling/tool_body.hpp"
-#include "cryodrill/drilling/tool_contact_slots.hpp"
 #include "cryodrill/materials/material_table.hpp"
 #include "cryodrill/neighbors/neighbor_list.hpp"
 #include "cryodrill/particles/particle_store.hpp"
 #include "cryodrill/sim/sleep_settings.hpp"
+#include "cryodrill/tool/tool_body.hpp"
+#include "cryodrill/tool/tool_contact_slots.hpp"
 
 namespace cryodrill {
 
@@ -98,7 +98,7 @@ struct ToolSnapshot {
 
 // Everything a Simulation changes as it runs. Restoring a snapshot into a
 // Simulation built from the same scenario continues bit-for-bit as if it had
-// never stopped (checkpoints, io/checkpoint.hpp).
+// never stopped (checkpoints, sim/checkpoint.hpp).
 struct SimulationSnapshot {
   ParticleStore particles;
   std::vector<Wall> walls;  // walls may move (pistons)

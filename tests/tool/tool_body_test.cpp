@@ -1,6 +1,6 @@
 // ToolBody: bounds of the mesh, the element mapping, the pose's transforms and
 // the surface velocity, and the inputs refused.
-#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/tool/tool_body.hpp"
 
 #include <gtest/gtest.h>
 

@@ -47,7 +47,7 @@
 // bytes left over. The magic, the version field and the trailer keep their
 // places in every version, so a file of another version that is intact is
 // reported as such rather than as damaged.
-#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 #include <fmt/format.h>
 

@@ -1,5 +1,7 @@
-// From a checked Scenario to a ready Simulation: the material and pair tables,
-// the walls, and the particles (read from CSV or inserted at random).
+// From a checked Scenario to the engine's parts: the material and pair tables,
+// the walls, the particles (read from CSV or inserted at random) and the
+// configuration. A scenario that starts from a prepared sample is built by
+// sample/sample_loading.hpp's build_simulation(), which uses these parts.
 #pragma once
 
 #include "cryodrill/scenario/settings.hpp"
@@ -18,8 +20,9 @@ SimulationConfig simulation_config(const Scenario& scenario);
 void require_interactions(const Scenario& scenario, const MaterialTable& materials,
                           const ParticleStore& particles, const std::vector<Wall>& walls);
 
-// All of the above. Throws std::runtime_error (with the file and line for CSV
+// All of the above, for a scenario whose particles are its [particles] (not a
+// prepared sample). Throws std::runtime_error (with the file and line for CSV
 // problems) when the particles cannot be made.
-Simulation build_simulation(const Scenario& scenario);
+Simulation simulation_from_particles(const Scenario& scenario);
 
 }  // namespace cryodrill

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 

@@ -1,4 +1,4 @@
-#include "cryodrill/sim/run_status.hpp"
+#include "cryodrill/driver/run_status.hpp"
 
 #include <fmt/format.h>
 
@@ -9,9 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/io/atomic_file.hpp"
-#include "cryodrill/io/checkpoint.hpp"
-#include "cryodrill/sim/run.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 namespace cryodrill {
 

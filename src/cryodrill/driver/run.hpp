@@ -10,11 +10,15 @@
 //   progress.txt            the progress lines (each 5 % and each
 //                           output.progress_every_wall_s), appended
 //   status.json             the last of them and where the run stands,
-//                           replaced atomically (sim/run_status.hpp)
+//                           replaced atomically (driver/run_status.hpp)
 // A scenario with [tool] is a drilling run (drilling/drilling_run.hpp): it
 // lasts until the drilling ends and adds drilling.csv, tool_thermal.csv,
-// tool_elements.csv, energy.csv and soil.csv. Without one, the bed runs for
-// simulation.duration_s.
+// tool_elements.csv, energy.csv and soil.csv (driver/drilling_record.hpp).
+// Without one, the bed runs for simulation.duration_s.
+//
+// run.cpp's RunSession is one session of a run (fresh or resumed): it builds
+// the simulation, steps it, and writes the outputs as they come due;
+// driver/run_progress.hpp writes its progress lines and status.json.
 #pragma once
 
 #include <cstdint>
@@ -23,8 +27,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "cryodrill/driver/run_eta.hpp"
 #include "cryodrill/scenario/settings.hpp"
-#include "cryodrill/sim/run_eta.hpp"
 #include "cryodrill/sim/simulation.hpp"
 
 namespace cryodrill {
@@ -38,7 +42,7 @@ struct RunOptions {
   // get those lines either way).
   bool progress_is_terminal = false;
   // The least wall time of a session before its lines give an ETA
-  // (sim/run_eta.hpp; tests set 0).
+  // (driver/run_eta.hpp; tests set 0).
   double eta_after_wall_s = kEtaAfterWallS;
   // Asked between steps: true stops the run cleanly with a checkpoint
   // (the CLI's SIGINT and SIGTERM handler).
@@ -75,9 +79,8 @@ struct RunCheckpoint {
 };
 RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir);
 
-// The header of timeseries.csv (units in every name).
+// The header of timeseries.csv (units in every name); soil.csv's is
+// driver/drilling_record.hpp's soil_columns().
 const std::vector<std::string>& timeseries_columns();
-// The header of soil.csv.
-const std::vector<std::string>& soil_columns();
 
 }  // namespace cryodrill

@@ -1,7 +1,7 @@
 // Checkpoints: a restart from a checkpoint continues bit-for-bit, every field
 // survives a write and a read exactly, and damaged, cut, foreign or mismatched
 // files are refused with a message that says which check failed.
-#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The ETA's arithmetic (sim/run_eta.hpp) as plain functions: the moving
+// The ETA's arithmetic (driver/run_eta.hpp) as plain functions: the moving
 // particle-steps under a falling floor against their closed-form sum, the
 // remaining wall time from a cost per moving particle-step, the cost meter's
 // window, fed made-up clock readings (nothing here is timed).
@@ -9,7 +9,7 @@
 #include <limits>
 #include <vector>
 
-#include "cryodrill/sim/run_eta.hpp"
+#include "cryodrill/driver/run_eta.hpp"
 
 namespace cryodrill {
 namespace {

@@ -10,8 +10,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "cryodrill/drilling/tool_body.hpp"
-#include "cryodrill/drilling/tool_contact_slots.hpp"
+#include "cryodrill/tool/tool_body.hpp"
+#include "cryodrill/tool/tool_contact_slots.hpp"
 #include "support/fixtures.hpp"
 
 namespace cryodrill {

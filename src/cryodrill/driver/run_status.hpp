@@ -27,7 +27,7 @@ struct ProgressRecord {
   double end_s = 0.0;                  // where the run ends, physical s
   std::optional<double> depth_mm;      // a drilling run's depth (at its last heat update)
   std::size_t moving = 0;              // particles the last step integrated
-  std::optional<double> ms_per_step;   // wall ms per step, recent (sim/run_eta.hpp)
+  std::optional<double> ms_per_step;   // wall ms per step, recent (driver/run_eta.hpp)
   std::optional<double> eta_s;         // none until one can be given
   double elapsed_s = 0.0;              // wall s of this session (since the run or resume began)
   double progress_every_wall_s = 0.0;  // output.progress_every_wall_s

@@ -1,4 +1,4 @@
-#include "cryodrill/sim/run_eta.hpp"
+#include "cryodrill/driver/run_eta.hpp"
 
 #include <fmt/format.h>
 

@@ -1,9 +1,9 @@
-// A run directory's status (sim/run_status.hpp) from its files alone: running
+// A run directory's status (driver/run_status.hpp) from its files alone: running
 // while progress lines keep coming, not running once none has come for well
 // over the interval, unknown when lines come only at each 5 %. The clock is
 // passed in, so nothing waits. A stopped and a finished run are in
 // tests/app/status_cli_test.cpp.
-#include "cryodrill/sim/run_status.hpp"
+#include "cryodrill/driver/run_status.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cryodrill/drilling/tool_body.hpp"
+#include "cryodrill/tool/tool_body.hpp"
 
 #include <algorithm>
 #include <stdexcept>

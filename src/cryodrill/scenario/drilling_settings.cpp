@@ -1,4 +1,4 @@
-#include "cryodrill/drilling/drilling_settings.hpp"
+#include "cryodrill/scenario/drilling_settings.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -8,9 +8,9 @@
 
 #include <string>
 
-#include "cryodrill/io/checkpoint.hpp"
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
 #include "support/cli.hpp"
 #include "support/drilling_case.hpp"
 

@@ -1,4 +1,4 @@
-#include "cryodrill/sim/build.hpp"
+#include "cryodrill/scenario/build.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,6 @@
 
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/particles/random_insertion.hpp"
-#include "cryodrill/sample/sample_loading.hpp"
 
 namespace cryodrill {
 
@@ -114,10 +113,7 @@ void require_interactions(const Scenario& scenario, const MaterialTable& materia
   }
 }
 
-Simulation build_simulation(const Scenario& scenario) {
-  // A scenario that starts from a prepared sample ([sample] from).
-  if (scenario.sample && !scenario.sample->from.empty())
-    return simulation_from_sample(scenario);
+Simulation simulation_from_particles(const Scenario& scenario) {
   MaterialTable materials = build_material_table(scenario);
   std::vector<Wall> walls = build_walls(scenario, materials);
   ParticleStore particles = build_particles(scenario, materials);

@@ -1,0 +1,674 @@
+#include "cryodrill/driver/run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <ostream>
+#include <vector>
+
+#include "cryodrill/drilling/drilling_scenario.hpp"
+#include "cryodrill/driver/drilling_record.hpp"
+#include "cryodrill/driver/run_eta.hpp"
+#include "cryodrill/driver/run_progress.hpp"
+#include "cryodrill/driver/run_status.hpp"
+#include "cryodrill/ice/ice_inventory.hpp"
+#include "cryodrill/io/atomic_file.hpp"
+#include "cryodrill/io/csv_table.hpp"
+#include "cryodrill/io/particle_csv.hpp"
+#include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/plot/run_figures.hpp"
+#include "cryodrill/sample/sample_loading.hpp"
+#include "cryodrill/sample/sample_particles.hpp"
+#include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/sim/checkpoint.hpp"
+
+namespace cryodrill {
+
+const std::vector<std::string>& timeseries_columns() {
+  static const std::vector<std::string> columns = {
+      "time_s",   "kinetic_energy_j", "mean_temperature_c", "max_temperature_c",
+      "contacts", "heat_content_j",   "wall_heat_j",        "thermal_every"};
+  return columns;
+}
+
+namespace {
+
+using json = nlohmann::json;
+
+double celsius(double kelvin) {
+  return kelvin - kCelsiusToKelvin;
+}
+
+std::vector<double> timeseries_row(const Simulation& sim, double time_s) {
+  const Diagnostics d = sim.diagnostics();
+  return {time_s,
+          d.kinetic_energy_j,
+          celsius(d.mean_temperature_k),
+          celsius(d.max_temperature_k),
+          static_cast<double>(d.contacts),
+          d.heat_content_j,
+          sim.wall_heat_j(),
+          static_cast<double>(sim.thermal_every())};
+}
+
+// Above this inertial number at the tool a run warns that its flow is not
+// quasi-static. In the mu(I) rheology, mu = mu_s + (mu_2 - mu_s) / (1 + I_0/I)
+// with I_0 ~ 0.28 (Jop, Forterre & Pouliquen, Nature 441, 727, 2006): at
+// I = 0.05 the friction has risen by 15 % of (mu_2 - mu_s), a few % of the
+// torque; the paper's own cases (S = 1) sit near 0.02.
+constexpr double kQuasiStaticInertialNumber = 0.05;
+
+// A particle whose state is not finite, or faster than any drilling flow
+// (kRunawaySpeed), means the step is too long for the contacts: stop before
+// a checkpoint keeps it.
+constexpr double kRunawaySpeed = 50.0;  // m/s; a drilling flow stays below ~5 m/s
+
+void check_state(const Simulation& sim, double time_s) {
+  const ParticleStore& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const Vec3& v = p.velocity[i];
+    const bool finite = std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z) &&
+                        std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
+                        std::isfinite(p.temperature[i]);
+    const double speed = finite ? norm(v) : 0.0;
+    if (!finite || speed > kRunawaySpeed)
+      throw std::runtime_error(fmt::format(
+          "the run became unstable at t = {:.6g} s: particle {} at ({:.4g}, {:.4g}, {:.4g}) m {} "
+          "(speed {:.3g} m/s, temperature {:.4g} K). The time step is too long for the "
+          "contacts: lower simulation.rayleigh_fraction (or time_step_s), or the time scale. "
+          "The last checkpoint (if any) is kept.",
+          time_s, p.id[i], x.x, x.y, x.z, finite ? "moves too fast" : "is not finite", speed,
+          p.temperature[i]));
+  }
+}
+
+// Each particle's ice content (wt%) and zone by id: from the prepared
+// sample's side file, or [ice] ice_wt_pct and zone 0 for particles from
+// [particles].
+struct ParticleLabels {
+  std::vector<double> ice_wt_pct;
+  std::vector<double> zone;
+};
+ParticleLabels particle_labels(const Scenario& scenario, std::size_t count) {
+  ParticleLabels labels{std::vector<double>(count, scenario.ice.ice_wt_pct),
+                        std::vector<double>(count, 0.0)};
+  if (!scenario.sample || scenario.sample->from.empty())
+    return labels;
+  const SampleParticleData data =
+      read_sample_particles(sample_particles_path(scenario.sample->from));
+  for (std::size_t row = 0; row < data.size(); ++row) {
+    if (data.id[row] >= count)
+      throw std::runtime_error(fmt::format("{}: particle id {} beyond the sample's {} particles",
+                                           sample_particles_path(scenario.sample->from).string(),
+                                           data.id[row], count));
+    labels.ice_wt_pct[data.id[row]] = data.ice_wt_pct[row];
+    labels.zone[data.id[row]] = data.zone[row];
+  }
+  return labels;
+}
+
+// summary.json's "ice": the loss of the whole soil, and for a drilling run
+// the verdict (issue 7): the loss of the sample and of its worst particle
+// against the scenario's threshold.
+json ice_summary(const IceInventory& ice, const ParticleStore& particles,
+                 const std::vector<bool>* sample, double threshold_pct) {
+  const auto totals = [](const IceInventory::Totals& t) {
+    return json{{"particles_with_ice", t.particles},
+                {"initial_kg", t.initial_kg},
+                {"lost_kg", t.lost_kg},
+                {"lost_pct", t.lost_pct},
+                {"max_particle_loss_pct", t.max_particle_loss_pct}};
+  };
+  json j;
+  j["soil"] = totals(ice.totals(particles));
+  j["threshold_pct"] = threshold_pct;
+  if (sample == nullptr)
+    return j;
+  const IceInventory::Totals s = ice.totals(particles, sample);
+  j["sample"] = totals(s);
+  const bool survives = s.max_particle_loss_pct <= threshold_pct && s.lost_pct <= threshold_pct;
+  j["survives"] = s.particles == 0 ? json(nullptr) : json(survives);
+  j["verdict"] =
+      s.particles == 0
+          ? std::string("no ice in the sample to judge")
+          : fmt::format(
+                "{}: the sample lost {:.3g} % of its ice and its worst particle {:.3g} %, "
+                "against a threshold of {:.3g} %",
+                survives ? "the ice survives" : "ice is lost beyond the threshold", s.lost_pct,
+                s.max_particle_loss_pct, threshold_pct);
+  return j;
+}
+
+// The settings a run's checkpoint belongs to: its resolved scenario (hashed_toml), less the
+// comment naming the file it came from (resuming reads the resolved copy).
+std::uint64_t run_settings_hash(const Scenario& scenario) {
+  Scenario unnamed = scenario;
+  unnamed.source.clear();
+  return settings_hash(hashed_toml(unnamed));
+}
+
+// Everything the loop keeps besides the simulation, the drilling run and
+// its record, for a checkpoint.
+struct LoopState {
+  std::uint64_t rows = 0, snapshots = 0, progress = 0;  // Schedule counts
+  int snapshot_index = 0;
+  double last_row_time = -1.0;
+  std::uint64_t first_step = 0;  // the simulation's step count at the run's start
+  std::size_t timeseries_rows = 0;
+};
+
+json loop_json(const LoopState& l) {
+  return {{"rows", l.rows},
+          {"snapshots", l.snapshots},
+          {"progress", l.progress},
+          {"snapshot_index", l.snapshot_index},
+          {"last_row_time", l.last_row_time},
+          {"first_step", l.first_step},
+          {"timeseries_rows", l.timeseries_rows}};
+}
+
+LoopState loop_from_json(const json& j) {
+  LoopState l;
+  l.rows = j.at("rows");
+  l.snapshots = j.at("snapshots");
+  l.progress = j.at("progress");
+  l.snapshot_index = j.at("snapshot_index");
+  l.last_row_time = j.at("last_row_time");
+  l.first_step = j.at("first_step");
+  l.timeseries_rows = j.at("timeseries_rows");
+  return l;
+}
+
+// Fresh runs only: what an earlier run left in the directory would say where
+// another run stood (cryodrill status) or resume it over the new files.
+void start_directory(const Scenario& scenario, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "snapshots");
+  for (const char* stale : {"summary.json", "status.json", "checkpoint.ckpt"})
+    std::filesystem::remove(dir / stale);
+  std::ofstream(dir / "progress.txt", std::ios::trunc);
+  write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
+}
+
+// One session of a run into its directory: a fresh run, or one resumed from
+// its checkpoint. The constructor builds (and restores) everything; run()
+// steps to the end or to a clean stop and writes what is due on the way.
+class RunSession {
+ public:
+  RunSession(const Scenario& scenario, const RunOptions& options,
+             const std::optional<SimulationSnapshot>& resumed, const std::string& resumed_state);
+  RunReport run();
+
+ private:
+  // Setting up.
+  void build(const std::optional<SimulationSnapshot>& resumed, const json& saved);
+  void open_outputs(const json& saved);
+  void judge_flow();
+  std::string header_line() const;
+
+  // The loop.
+  Simulation& sim() { return drilling_ ? drilling_->mutable_simulation() : *bed_; }
+  const Simulation& sim() const { return drilling_ ? drilling_->simulation() : *bed_; }
+  // Physical run time: 0 at the run's start, the simulation's time x S.
+  double now() const { return scale_ * (sim().time() - start_time_); }
+  // A drilling run ends at a heat update, where rod and soil agree.
+  bool done() const { return now() >= end_s_ && (!drilling_ || drilling_->at_heat_update()); }
+  void step();
+  void write_outputs_due();
+  void write_snapshot();
+  void save_checkpoint();
+
+  // Progress and its ETA.
+  ProgressRecord standing(double wall_s, const char* state) const;
+  std::optional<double> eta_s(double wall_s) const;
+  FloorPath floor_path() const;
+
+  // The end.
+  RunReport report(double wall_s) const;
+  RunReport stop(RunReport report);
+  RunReport finish(RunReport report);
+  json summary(const RunReport& report) const;
+  void draw_figures() const;
+
+  const Scenario& scenario_;
+  const RunOptions& options_;
+  const std::filesystem::path dir_;
+  const bool resumed_;
+  const std::uint64_t settings_hash_;
+
+  // A drilling run (it owns its simulation) or a bed on its own.
+  std::optional<DrillingRun> drilling_;
+  std::optional<Simulation> bed_;
+  std::optional<DrillingRecord> record_;
+  // The ice every particle carries, lost along its temperature at each heat update.
+  ParticleLabels labels_;
+  std::optional<IceInventory> ice_;
+
+  double scale_ = 1.0;       // simulation.time_scale
+  double start_time_ = 0.0;  // the simulation's time at the run's start
+  double end_s_ = 0.0;       // physical time at which the run ends
+  int steps_since_heat_ = 0;
+  std::optional<FlowRegime> flow_;  // at the tool, for a drilling run
+
+  LoopState loop_;
+  std::optional<CsvTable> timeseries_;
+  PvdSeries series_;
+  Schedule rows_, snapshots_;
+  std::optional<RunProgress> progress_;
+
+  // This session's clocks and counts.
+  std::uint64_t session_first_step_ = 0;
+  double start_wall_ = 0.0;
+  double last_checkpoint_wall_ = 0.0;
+  double moving_steps_ = 0.0;    // sum of the moving counts of this session's steps
+  double output_seconds_ = 0.0;  // rows, snapshots and checkpoints of this session
+};
+
+RunSession::RunSession(const Scenario& scenario, const RunOptions& options,
+                       const std::optional<SimulationSnapshot>& resumed,
+                       const std::string& resumed_state)
+    : scenario_(scenario),
+      options_(options),
+      dir_(options.output_dir),
+      resumed_(resumed.has_value()),
+      settings_hash_(run_settings_hash(scenario)),
+      series_(options.output_dir / "particles.pvd"),
+      rows_(scenario.output.timeseries_every_s),
+      snapshots_(scenario.output.snapshot_every_s) {
+  if (!resumed_)
+    start_directory(scenario_, dir_);
+  const json saved = resumed_ ? json::parse(resumed_state) : json();
+  build(resumed, saved);
+  open_outputs(saved);
+  judge_flow();
+  session_first_step_ = sim().step_count();
+  start_wall_ = omp_get_wtime();
+  last_checkpoint_wall_ = start_wall_;
+  const double line_interval = std::max(end_s_ / 20.0, scale_ * sim().time_step());
+  progress_.emplace(dir_, options_.progress, options_.progress_is_terminal,
+                    scenario_.output.progress_every_wall_s, line_interval, loop_.progress,
+                    start_wall_);
+  progress_->write_line(header_line());
+}
+
+// The simulation (resumed: built the same way, then given the checkpoint's
+// state), the drilling record, the ice, and where the run ends.
+void RunSession::build(const std::optional<SimulationSnapshot>& resumed, const json& saved) {
+  if (scenario_.tool)
+    drilling_.emplace(build_drilling_run(scenario_, resumed_ ? std::filesystem::path() : dir_));
+  else
+    bed_.emplace(build_simulation(scenario_));
+  if (resumed_) {
+    sim().restore(*resumed);
+    if (drilling_)
+      drilling_->restore_state(saved.at("drilling").get<std::string>(), dir_);
+  }
+  if (drilling_)
+    record_.emplace(*drilling_, *scenario_.tool, dir_, resumed_ ? &saved.at("record") : nullptr);
+
+  labels_ = particle_labels(scenario_, sim().particles().size());
+  ice_.emplace(sim().particles(), labels_.ice_wt_pct, scenario_.ice.model);
+  if (resumed_)
+    ice_->restore(saved.at("ice").get<std::vector<double>>());
+
+  scale_ = scenario_.simulation.time_scale;
+  start_time_ = drilling_ ? sim().time() - drilling_->time() : 0.0;
+  end_s_ = scenario_.simulation.duration_s;
+  if (drilling_) {
+    end_s_ = scale_ * drilling_->end_time_s();
+    if (scenario_.tool->stop_at_s > 0.0)
+      end_s_ = std::min(end_s_, scenario_.tool->stop_at_s);
+  }
+  steps_since_heat_ = sim().steps_since_heat();
+}
+
+// timeseries.csv and particles.pvd, and the loop's counts (resumed: where
+// the checkpoint left them).
+void RunSession::open_outputs(const json& saved) {
+  if (resumed_) {
+    loop_ = loop_from_json(saved.at("loop"));
+    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(), loop_.timeseries_rows);
+    for (const json& e : saved.at("pvd"))
+      series_.add(e.at(0), e.at(1), e.at(2));
+  } else {
+    loop_.first_step = sim().step_count();
+    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns());
+  }
+  rows_ = Schedule(scenario_.output.timeseries_every_s, loop_.rows);
+  snapshots_ = Schedule(scenario_.output.snapshot_every_s, loop_.snapshots);
+}
+
+// Is the flow at the tool quasi-static (time scaling holds only then)? A
+// warning if not, and summary.json's "flow_at_tool".
+void RunSession::judge_flow() {
+  if (!drilling_)
+    return;
+  flow_ = flow_regime(*drilling_, norm(scenario_.simulation.gravity_m_s2));
+  if (options_.progress && flow_->inertial_number > kQuasiStaticInertialNumber)
+    *options_.progress << fmt::format(
+        "cryodrill: warning: the flow at the tool is not quasi-static (inertial number {:.2g} "
+        "> {}: flights at {:.3g} m/s in soil {:.3g} m deep){}\n",
+        flow_->inertial_number, kQuasiStaticInertialNumber, flow_->tip_speed_m_s,
+        drilling_->settings().start_tip_height_m - final_tip_height(drilling_->settings()),
+        scale_ > 1.0 ? "; the time scale speeds the mechanics up, so results depend on it: "
+                       "compare with a smaller simulation.time_scale"
+                     : "");
+}
+
+std::string RunSession::header_line() const {
+  const std::string drilled =
+      drilling_ ? fmt::format(" (drilling {:.1f} mm)",
+                              1e3 * drilling_->settings().feed_m_s *
+                                  std::min(end_s_ / scale_, drilling_->feed_end_s()))
+                : "";
+  const std::string scaled = scale_ != 1.0 ? fmt::format(", time scale S = {}", scale_) : "";
+  const std::string from = resumed_ ? fmt::format(", resumed at {:.6g} s", now()) : "";
+  return fmt::format(
+      "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} threads",
+      sim().particles().size(), sim().time_step(), std::ceil(end_s_ / scale_ / sim().time_step()),
+      end_s_, drilled, scaled, from, omp_get_max_threads());
+}
+
+RunReport RunSession::run() {
+  for (;;) {
+    const double output_start = omp_get_wtime();
+    write_outputs_due();
+    const double wall = omp_get_wtime();
+    output_seconds_ += wall - output_start;
+    progress_->measure(wall, sim().step_count() - session_first_step_, moving_steps_);
+    const bool finished = done();
+    progress_->update(wall, now(), finished, [&] { return standing(wall, "running"); });
+    if (finished)
+      return finish(report(omp_get_wtime() - start_wall_));
+    // A clean stop (SIGINT, SIGTERM) and the periodic checkpoint.
+    if (options_.should_stop && options_.should_stop()) {
+      save_checkpoint();
+      return stop(report(omp_get_wtime() - start_wall_));
+    }
+    const double every = scenario_.output.checkpoint_every_wall_s;
+    if (every > 0.0 && omp_get_wtime() - last_checkpoint_wall_ >= every) {
+      save_checkpoint();
+      last_checkpoint_wall_ = omp_get_wtime();
+    }
+    step();
+    moving_steps_ += static_cast<double>(sim().active_particles());
+  }
+}
+
+void RunSession::step() {
+  if (drilling_) {
+    drilling_->step();
+    if (drilling_->at_heat_update())
+      record_->heat_update(*drilling_);
+  } else {
+    bed_->step();
+  }
+  ++steps_since_heat_;
+  if (sim().steps_since_heat() == 0) {  // over the interval just ended, in physical time
+    ice_->update(sim().particles(), scale_ * steps_since_heat_ * sim().time_step());
+    steps_since_heat_ = 0;
+  }
+}
+
+// A row of timeseries.csv (and soil.csv) and a snapshot, when due.
+void RunSession::write_outputs_due() {
+  if (rows_.due(now())) {
+    timeseries_->add_row(timeseries_row(sim(), now()));
+    if (record_)
+      record_->row(*drilling_, *ice_);
+    loop_.last_row_time = now();
+    rows_.advance();
+    check_state(sim(), now());
+  }
+  if (snapshots_.due(now())) {
+    write_snapshot();
+    snapshots_.advance();
+  }
+}
+
+void RunSession::write_snapshot() {
+  const std::string particles = fmt::format("snapshots/particles_{:05d}.vtu", loop_.snapshot_index);
+  const ParticleStore& p = sim().particles();
+  VtuField zone{"zone", std::vector<double>(p.size())};
+  VtuField ice_left{"ice_fraction_left", std::vector<double>(p.size())};
+  VtuField active{"active", std::vector<double>(p.size())};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    zone.values[i] = labels_.zone[p.id[i]];
+    ice_left.values[i] = ice_->fraction_left(p.id[i]);
+    active.values[i] = sim().is_active(i) ? 1.0 : 0.0;
+  }
+  write_particles_vtu(dir_ / particles, p, {zone, ice_left, active});
+  series_.add(now(), particles, 0);
+  if (const ToolBody* tool = sim().tool()) {
+    const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", loop_.snapshot_index);
+    write_tool_vtu(dir_ / name, *tool);
+    series_.add(now(), name, 1);
+  }
+  ++loop_.snapshot_index;
+}
+
+// A checkpoint of the state between two steps.
+void RunSession::save_checkpoint() {
+  check_state(sim(), now());
+  loop_.rows = rows_.count();
+  loop_.snapshots = snapshots_.count();
+  loop_.progress = progress_->lines_done();
+  loop_.timeseries_rows = timeseries_->rows();
+  json state;
+  state["loop"] = loop_json(loop_);
+  json pvd = json::array();
+  for (const PvdSeries::Entry& e : series_.entries())
+    pvd.push_back({e.time_s, e.file, e.part});
+  state["pvd"] = pvd;
+  if (drilling_) {
+    state["drilling"] = drilling_->state_text();
+    state["record"] = record_->state();
+  }
+  state["ice"] = ice_->remaining_by_id();
+  // Where the run stands, for cryodrill status (a resume does not read it).
+  state["position"] = {
+      {"time_s", now()},
+      {"end_s", end_s_},
+      {"depth_mm", drilling_ ? json(1e3 * drilling_->state().depth_m) : json(nullptr)}};
+  write_checkpoint(dir_ / "checkpoint.ckpt",
+                   {kCheckpointVersion, settings_hash_, "run", state.dump()}, sim().snapshot());
+}
+
+// The run's figures for a progress line or status.json; RunProgress adds
+// the cost per step, the elapsed time and the line.
+ProgressRecord RunSession::standing(double wall_s, const char* state) const {
+  ProgressRecord r;
+  r.state = state;
+  r.time_s = now();
+  r.end_s = end_s_;
+  if (drilling_)
+    r.depth_mm = 1e3 * drilling_->state().depth_m;
+  r.moving = sim().active_particles();
+  r.eta_s = eta_s(wall_s);
+  return r;
+}
+
+// The ETA (driver/run_eta.hpp): the recent cost per moving particle-step
+// and the steps left, with the floor of the dynamic domain over them. None
+// before the session has run kEtaAfterWallS and kEtaAfterFraction of the run.
+std::optional<double> RunSession::eta_s(double wall_s) const {
+  const double fraction = end_s_ > 0.0 ? std::min(now() / end_s_, 1.0) : 1.0;
+  const double start_fraction =
+      end_s_ > 0.0
+          ? std::min(scale_ * (session_first_step_ - loop_.first_step) * sim().time_step() / end_s_,
+                     1.0)
+          : 0.0;
+  if (progress_->elapsed_s(wall_s) < options_.eta_after_wall_s ||
+      fraction - start_fraction < kEtaAfterFraction)
+    return std::nullopt;
+  std::vector<double> heights(sim().particles().size());
+  for (std::size_t i = 0; i < heights.size(); ++i)
+    heights[i] = sim().particles().position[i].z;
+  const double left = remaining_wall_s(progress_->cost().wall_per_moving_step_s(),
+                                       sim().active_particles(), heights, floor_path());
+  return std::isfinite(left) ? std::optional<double>(left) : std::nullopt;
+}
+
+// The steps left and, with the dynamic domain, how its floor falls over them.
+FloorPath RunSession::floor_path() const {
+  FloorPath path;
+  const double dt = sim().time_step();
+  path.steps = static_cast<std::uint64_t>(std::ceil(std::max(end_s_ - now(), 0.0) / scale_ / dt));
+  if (!drilling_ || drilling_->settings().domain_below_tip_m <= 0.0)
+    return path;
+  const double below = drilling_->settings().domain_below_tip_m;
+  const double t = drilling_->time();
+  path.start_m = drilling_->pose_at(t).tip_height_m - below;
+  const double feed_steps = (drilling_->feed_end_s() - t) / dt;
+  if (feed_steps > 0.0) {
+    const double final_floor = drilling_->pose_at(drilling_->feed_end_s()).tip_height_m - below;
+    path.drop_per_step_m = (path.start_m - final_floor) / feed_steps;
+    path.falling_steps = static_cast<std::uint64_t>(std::ceil(feed_steps));
+  }
+  return path;
+}
+
+RunReport RunSession::report(double wall_s) const {
+  RunReport r;
+  r.steps = sim().step_count() - loop_.first_step;
+  r.particles = sim().particles().size();
+  r.wall_time_s = wall_s;
+  r.particle_steps_per_s =
+      wall_s > 0.0 ? (sim().step_count() - session_first_step_) * r.particles / wall_s : 0.0;
+  r.final_state = sim().diagnostics();
+  r.end_time_s = now();
+  return r;
+}
+
+// After a clean stop, its checkpoint written.
+RunReport RunSession::stop(RunReport report) {
+  report.stopped = true;
+  ProgressRecord r = standing(omp_get_wtime(), "stopped");
+  r.line = fmt::format(
+      "cryodrill: stopped at t = {:.6g} s; checkpoint {}; continue with `cryodrill resume {}`",
+      now(), (dir_ / "checkpoint.ckpt").string(), dir_.string());
+  progress_->end(omp_get_wtime(), r, true);
+  return report;
+}
+
+// At the end: a last row and snapshot unless one was just written, the final
+// particles, summary.json and the figures.
+RunReport RunSession::finish(RunReport report) {
+  if (loop_.last_row_time != now()) {
+    timeseries_->add_row(timeseries_row(sim(), now()));
+    if (record_)
+      record_->row(*drilling_, *ice_);
+  }
+  if (drilling_)
+    drilling_->write_final_rows();
+  if (series_.entries().empty() || series_.entries().back().time_s != now())
+    write_snapshot();
+  write_particle_csv(dir_ / "particles_final.csv", sim().particles(), sim().materials());
+  write_file_atomically(dir_ / "summary.json", summary(report).dump(2) + "\n");
+
+  ProgressRecord r = standing(omp_get_wtime(), "finished");
+  r.line = fmt::format("cryodrill: finished at t = {:.6g} s, {} of wall time{}", now(),
+                       format_duration(report.wall_time_s), resumed_ ? " since the resume" : "");
+  r.eta_s = 0.0;
+  progress_->end(omp_get_wtime(), r, false);
+  draw_figures();
+  return report;
+}
+
+json RunSession::summary(const RunReport& report) const {
+  json summary;
+  summary["scenario"] = scenario_.source.string();
+  summary["particles"] = report.particles;
+  summary["steps"] = report.steps;
+  summary["time_step_s"] = sim().time_step();
+  summary["simulated_s"] = now();  // physical
+  summary["time_scale"] = scale_;
+  summary["threads"] = omp_get_max_threads();
+  summary["wall_time_s"] = report.wall_time_s;
+  summary["resumed"] = resumed_;
+  summary["particle_steps_per_s"] = report.particle_steps_per_s;
+  json stages;
+  for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
+    stages[stage_name(static_cast<Stage>(k))] = sim().stage_seconds()[k];
+  // "mesh" is the tool's contacts; the rod and the output are timed by the
+  // drivers. Clocks are not part of a checkpoint: after a resume, every
+  // figure covers the last session only.
+  stages["tool_rod"] = drilling_ ? drilling_->rod_seconds() : 0.0;
+  stages["output"] = output_seconds_ + (drilling_ ? drilling_->output_seconds() : 0.0);
+  summary["stage_wall_time_s"] = stages;
+  if (flow_)
+    summary["flow_at_tool"] = {
+        {"tip_speed_m_s", flow_->tip_speed_m_s},
+        {"tip_speed_physical_m_s", flow_->tip_speed_m_s / scale_},
+        {"particle_diameter_m", flow_->diameter_m},
+        {"pressure_at_final_depth_pa", flow_->pressure_pa},
+        {"inertial_number", flow_->inertial_number},
+        {"quasi_static", flow_->inertial_number <= kQuasiStaticInertialNumber}};
+  summary["final"] = {{"mean_temperature_c", celsius(report.final_state.mean_temperature_k)},
+                      {"max_temperature_c", celsius(report.final_state.max_temperature_k)},
+                      {"kinetic_energy_j", report.final_state.kinetic_energy_j},
+                      {"contacts", report.final_state.contacts}};
+  std::vector<bool> sample;
+  if (drilling_) {
+    summary["drilling"] = record_->summary(*drilling_);
+    sample = record_->sample_mask(*drilling_);
+  }
+  summary["ice"] = ice_summary(*ice_, sim().particles(), drilling_ ? &sample : nullptr,
+                               scenario_.ice.verdict_threshold_pct);
+  return summary;
+}
+
+// The figures (docs/figures.md); a figure that fails does not fail the run.
+void RunSession::draw_figures() const {
+  plot::RunFigureOptions figures;
+  if (const ToolBody* tool = sim().tool()) {
+    // The tool's silhouette in the section: its bounding cylinder.
+    const ToolPose& pose = tool->pose;
+    figures.axis_x_m = pose.axis_x_m;
+    figures.axis_y_m = pose.axis_y_m;
+    const double r = tool->bounding_radius_m();
+    const double bottom = pose.tip_height_m + tool->min_z_m();
+    const double top = pose.tip_height_m + tool->max_z_m();
+    figures.tool_outlines_m.push_back({{pose.axis_x_m - r, bottom},
+                                       {pose.axis_x_m + r, bottom},
+                                       {pose.axis_x_m + r, top},
+                                       {pose.axis_x_m - r, top}});
+  }
+  const std::string drawn = plot::describe_run_figures(plot::render_run_figures(dir_, figures));
+  if (options_.progress)
+    *options_.progress << drawn;
+}
+
+}  // namespace
+
+RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
+  return RunSession(scenario, options, std::nullopt, {}).run();
+}
+
+RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir) {
+  RunCheckpoint c;
+  c.scenario = load_scenario_file(dir / "scenario.resolved.toml");
+  CheckpointHeader header;
+  c.snapshot = read_checkpoint(dir / "checkpoint.ckpt", run_settings_hash(c.scenario), &header);
+  if (header.label != "run")
+    throw CheckpointError(fmt::format("{}: written by \"{}\", not by a run",
+                                      (dir / "checkpoint.ckpt").string(), header.label));
+  c.driver_state = std::move(header.driver_state);
+  const json saved = json::parse(c.driver_state);
+  if (saved.contains("drilling"))
+    c.drilling_state = saved.at("drilling").get<std::string>();
+  return c;
+}
+
+RunReport resume_run(const RunOptions& options) {
+  RunCheckpoint c = read_run_checkpoint(options.output_dir);
+  return RunSession(c.scenario, options, std::move(c.snapshot), c.driver_state).run();
+}
+
+}  // namespace cryodrill
