@@ -185,8 +185,8 @@ TEST_F(ToolCheckpointTest, RestartContinuesBitForBit) {
   write_checkpoint(dir_ / "again.ckpt", {}, again);
   const SimulationSnapshot reread = read_checkpoint(dir_ / "again.ckpt");
   ASSERT_TRUE(reread.tool.has_value());
-  const ToolSnapshot& a = *again.tool;
-  const ToolSnapshot& b = *reread.tool;
+  const ToolState& a = *again.tool;
+  const ToolState& b = *reread.tool;
   EXPECT_EQ(b.pose.axis_x_m, a.pose.axis_x_m);
   EXPECT_EQ(b.pose.axis_y_m, a.pose.axis_y_m);
   EXPECT_EQ(b.pose.tip_height_m, a.pose.tip_height_m);

@@ -153,7 +153,6 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   for (int s = 0; s < 150; ++s)
     sim.step();
   SimulationSnapshot written = sim.snapshot();
-  written.random_state = 0x0123456789abcdefull;
   const std::uint64_t hash = settings_hash("[materials]\nsoil = 1\n");
   const fs::path path = dir_ / "fields.ckpt";
   write_checkpoint(path, {kCheckpointVersion, hash, "prepare"}, written);
@@ -221,7 +220,6 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   EXPECT_EQ(read.thermal_every, written.thermal_every);
   EXPECT_EQ(read.steps_since_heat, written.steps_since_heat);
   EXPECT_EQ(read.wall_heat_j, written.wall_heat_j);
-  EXPECT_EQ(read.random_state, written.random_state);
 
   // Bit for bit: writing what was read gives the same file.
   const fs::path again = dir_ / "again.ckpt";
@@ -278,7 +276,7 @@ TEST_F(CheckpointTest, WrongMagicIsRefused) {
 TEST_F(CheckpointTest, WrongVersionIsRefused) {
   const fs::path path = write_small("small.ckpt");
   std::string bytes = read_bytes(path);
-  store<std::uint32_t>(bytes, 16, 4);
+  store<std::uint32_t>(bytes, 16, kCheckpointVersion + 1);
 
   // The version bytes alone: the checksum no longer matches.
   write_bytes(path, bytes);
@@ -287,7 +285,46 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 4, this build reads versions 1 to 3"));
+  EXPECT_TRUE(contains(error_for(path), "version 5, this build reads versions 1 to 4"));
+}
+
+// Version 3 had a u64 random_state after wall_heat_j, never used: a version 3
+// file (the long runs' checkpoints, the cached samples) still loads, to the
+// same state. It is made here from a version 4 file by putting those 8 bytes
+// back after wall_heat_j, found by a value no other field holds.
+TEST_F(CheckpointTest, AVersion3FileWithItsRandomStateStillLoads) {
+  Simulation sim = make_small();
+  for (int s = 0; s < 20; ++s)
+    sim.step();
+  SimulationSnapshot written = sim.snapshot();
+  written.wall_heat_j = -1234.5678125;  // exact in binary, and unlike any other field
+  const fs::path path = dir_ / "v4.ckpt";
+  write_checkpoint(path, {kCheckpointVersion, 0, "small"}, written);
+  std::string bytes = read_bytes(path);
+  std::string marker(sizeof(double), '\0');
+  std::memcpy(marker.data(), &written.wall_heat_j, sizeof(double));
+  const std::size_t at = bytes.find(marker);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(bytes.find(marker, at + 1), std::string::npos) << "the marker is not unique";
+
+  bytes.insert(at + sizeof(double), std::string(8, '\x5a'));  // the old random_state
+  store<std::uint32_t>(bytes, 16, 3);                           // version
+  store<std::uint64_t>(bytes, 28, bytes.size());                // the header's file length
+  reseal(bytes);
+  const fs::path old = dir_ / "v3.ckpt";
+  write_bytes(old, bytes);
+
+  CheckpointHeader header;
+  const SimulationSnapshot read = read_checkpoint(old, 0, &header);
+  EXPECT_EQ(header.version, 3u);
+  EXPECT_EQ(read.wall_heat_j, written.wall_heat_j);
+  EXPECT_EQ(read.particles.position, written.particles.position);
+  ASSERT_EQ(read.tool.has_value(), written.tool.has_value());
+  // Written again, it is the version 4 file byte for byte.
+  const fs::path again = dir_ / "again.ckpt";
+  header.version = kCheckpointVersion;
+  write_checkpoint(again, header, read);
+  EXPECT_EQ(read_bytes(again), read_bytes(path));
 }
 
 TEST_F(CheckpointTest, DriverStateRoundTrips) {

@@ -596,8 +596,7 @@ json RunSession::summary(const RunReport& report) const {
   json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim().stage_seconds()[k];
-  // "mesh" is the tool's contacts; the rod and the output are timed by the
-  // drivers. Clocks are not part of a checkpoint: after a resume, every
+  // The rod and the output are timed by the drivers. Clocks are not part of a checkpoint: after a resume, every
   // figure covers the last session only.
   stages["tool_rod"] = drilling_ ? drilling_->rod_seconds() : 0.0;
   stages["output"] = output_seconds_ + (drilling_ ? drilling_->output_seconds() : 0.0);

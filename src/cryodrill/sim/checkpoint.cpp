@@ -1,4 +1,5 @@
-// Checkpoint file format, version 3 (version 2: without the sleeping state;
+// Checkpoint file format, version 4 (version 3: with a u64 random_state after
+// wall_heat_j, never used; version 2: without the sleeping state either;
 // version 1: without the driver state either).
 //
 // Every number is little-endian (the host's order: see the static_assert
@@ -26,8 +27,8 @@
 //                  vector<f64> conductance, f64 skin, u64 build_count
 //     vector<Vec3> wall_tangential, vector<f64> wall_conductance,
 //     f64 time_s, u64 step_count, i32 thermal_every, i32 steps_since_heat,
-//     f64 wall_heat_j, u64 random_state
-//     tool         u8 has_tool (0 or 1); when 1, the ToolSnapshot:
+//     f64 wall_heat_j, (versions 1 to 3: u64 random_state, skipped)
+//     tool         u8 has_tool (0 or 1); when 1, the ToolState:
 //                  f64 axis_x_m, axis_y_m, tip_height_m, angle_rad,
 //                  angular_velocity_rad_s, feed_velocity_m_s,
 //                  vector<Vec3> tangential, normal, vector<f64> conductance,
@@ -268,7 +269,7 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   return s;
 }
 
-void put_tool(Writer& out, const ToolSnapshot& t) {
+void put_tool(Writer& out, const ToolState& t) {
   out.put(t.pose.axis_x_m);
   out.put(t.pose.axis_y_m);
   out.put(t.pose.tip_height_m);
@@ -286,8 +287,8 @@ void put_tool(Writer& out, const ToolSnapshot& t) {
   out.put(t.heat_j);
 }
 
-ToolSnapshot get_tool(Reader& in) {
-  ToolSnapshot t;
+ToolState get_tool(Reader& in) {
+  ToolState t;
   t.pose.axis_x_m = in.get<double>("the tool's axis_x_m");
   t.pose.axis_y_m = in.get<double>("the tool's axis_y_m");
   t.pose.tip_height_m = in.get<double>("the tool's tip_height_m");
@@ -352,7 +353,6 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   out.put(static_cast<std::int32_t>(snapshot.thermal_every));
   out.put(static_cast<std::int32_t>(snapshot.steps_since_heat));
   out.put(snapshot.wall_heat_j);
-  out.put(snapshot.random_state);
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
@@ -437,7 +437,8 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   snapshot.thermal_every = in.get<std::int32_t>("thermal_every");
   snapshot.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
   snapshot.wall_heat_j = in.get<double>("wall_heat_j");
-  snapshot.random_state = in.get<std::uint64_t>("random_state");
+  if (version < 4)
+    in.get<std::uint64_t>("random_state");  // never used
   const auto has_tool = in.get<std::uint8_t>("the tool flag");
   if (has_tool > 1)
     in.damaged(fmt::format("tool flag {} is neither 0 nor 1", has_tool));

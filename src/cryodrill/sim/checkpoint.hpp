@@ -21,8 +21,9 @@ class CheckpointError : public std::runtime_error {
 };
 
 // Version 2 added the driver's state after the snapshot, version 3 the
-// sleeping state before it; older files are read as having none.
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// sleeping state before it (older files are read as having none); version 4
+// dropped a random-number state that nothing used (older files' is skipped).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;
@@ -39,7 +40,7 @@ struct CheckpointHeader {
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const SimulationSnapshot& snapshot);
 
-// Reads a checkpoint (versions 1 to 3). Throws CheckpointError for a missing,
+// Reads a checkpoint (versions 1 to 4). Throws CheckpointError for a missing,
 // truncated or edited file (checksum), another version, or, when
 // `expected_settings_hash` is not zero, a settings hash that differs.
 SimulationSnapshot read_checkpoint(const std::filesystem::path& path,

@@ -114,7 +114,7 @@ void Simulation::step() {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kNeighbors)]);
     update_neighbors();
   }
-  compute_contacts();  // times itself: kContacts and kMesh
+  compute_contacts();  // times itself: kContacts and kToolContacts
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kKick)]);
     kick(0.5 * dt);
@@ -695,7 +695,7 @@ void Simulation::compute_contacts() {
 
   // Particle-tool contacts, after the walls (each particle writes only itself).
   if (tool_frame) {
-    StageTimer t(stage_seconds_[static_cast<int>(Stage::kMesh)]);
+    StageTimer t(stage_seconds_[static_cast<int>(Stage::kToolContacts)]);
 #pragma omp parallel if (parallel)
     for_each_moving_balanced([&](std::size_t i) {
       add_tool_contacts(i, *tool_frame, tool_scratch_[omp_get_thread_num()]);
@@ -770,7 +770,7 @@ void Simulation::sum_tool_reaction() {
   }
 }
 
-void Simulation::join_tool() {
+void Simulation::evaluate_tool_contacts() {
   // The tool's contacts on the current state, added to the accumulators the
   // last contact stage left (as if the tool had been there).
   const ToolFrame frame(tool_->pose);
@@ -1050,7 +1050,7 @@ SimulationSnapshot Simulation::snapshot() const {
   s.steps_since_heat = steps_since_heat_;
   s.wall_heat_j = wall_heat_j_;
   if (tool_) {
-    ToolSnapshot& t = s.tool.emplace();
+    ToolState& t = s.tool.emplace();
     t.pose = tool_->pose;
     t.tangential = tool_tangential_;
     t.normal = tool_normal_;
@@ -1077,7 +1077,7 @@ void Simulation::restore(SimulationSnapshot s) {
       (!s.rest_steps.empty() && s.rest_steps.size() != n))
     throw std::invalid_argument("the snapshot does not match this simulation's layout");
   if (s.tool) {
-    const ToolSnapshot& t = *s.tool;
+    const ToolState& t = *s.tool;
     const std::size_t slots = n * kToolSlots;
     if (!tool_)
       throw std::invalid_argument("the snapshot has a tool, this simulation has none");
@@ -1129,7 +1129,7 @@ void Simulation::restore(SimulationSnapshot s) {
   if (tool_) {
     reset_tool_state();
     if (s.tool) {
-      ToolSnapshot& t = *s.tool;
+      ToolState& t = *s.tool;
       tool_->pose = t.pose;
       tool_tangential_ = std::move(t.tangential);
       tool_normal_ = std::move(t.normal);
@@ -1141,7 +1141,7 @@ void Simulation::restore(SimulationSnapshot s) {
       tool_torque_ = t.torque;
       tool_heat_j_ = t.heat_j;
     } else {
-      join_tool();
+      evaluate_tool_contacts();
     }
   }
 }
@@ -1160,7 +1160,7 @@ void Simulation::set_tool(ToolBody tool) {
   check_element_temperatures(tool);
   tool_.emplace(std::move(tool));
   reset_tool_state();
-  join_tool();
+  evaluate_tool_contacts();
 }
 
 void Simulation::check_element_temperatures(const ToolBody& tool) {

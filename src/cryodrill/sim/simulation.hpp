@@ -6,7 +6,7 @@
 //   kKickDrift   v += dt/2 F/m, omega += dt/2 T/I, x += dt v          (integrator)
 //   kNeighbors   rebuild the pair list if a particle moved > skin/2
 //   kContacts    zero F, T; gravity; wall contacts; pair contacts      (accumulators)
-//   kMesh        (between the walls and the pairs) tool contacts: the
+//   kToolContacts (between the walls and the pairs) tool contacts: the
 //                mesh search, the contact law, the tool's reaction
 //   kKick        v += dt/2 F/m, omega += dt/2 T/I                      (integrator)
 //   kHeat        every N steps: contact heat flows, then T += dt_th Q/(m c(T))
@@ -72,18 +72,28 @@ struct Diagnostics {
   std::uint64_t contacts = 0;   // particle-particle, -wall and -tool (in slots) contacts
 };
 
-enum class Stage { kKickDrift, kNeighbors, kContacts, kMesh, kKick, kHeat, kDomain, kCount };
+enum class Stage {
+  kKickDrift,
+  kNeighbors,
+  kContacts,
+  kToolContacts,
+  kKick,
+  kHeat,
+  kDomain,
+  kCount
+};
 
-// "kick_drift", "neighbors", "contacts", "mesh", "kick", "heat", "domain": for reports.
+// "kick_drift", "neighbors", "contacts", "tool_contacts", "kick", "heat",
+// "domain": for reports (summary.json's stage_wall_time_s, the benchmarks).
 inline const char* stage_name(Stage stage) {
-  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts", "mesh",
+  constexpr const char* kNames[] = {"kick_drift", "neighbors", "contacts", "tool_contacts",
                                     "kick",       "heat",      "domain"};
   return kNames[static_cast<int>(stage)];
 }
 
 // The evolving state of the tool: its pose, the contact slots and the heat
 // and reaction of the last stages (the mesh and material are settings).
-struct ToolSnapshot {
+struct ToolState {
   ToolPose pose;
   std::vector<Vec3> tangential;               // m, world frame, particle-major: i * kToolSlots + s
   std::vector<Vec3> normal;                   // unit, tool frame; zero: the slot is empty
@@ -110,8 +120,7 @@ struct SimulationSnapshot {
   int thermal_every = 1;
   int steps_since_heat = 0;
   double wall_heat_j = 0.0;
-  std::uint64_t random_state = 0;    // for stages that draw random numbers (none yet)
-  std::optional<ToolSnapshot> tool;  // none: no tool
+  std::optional<ToolState> tool;  // none: no tool
   // Sleeping, per particle (both empty when sleeping is off): 1 when asleep,
   // and the steps it has been at rest while awake.
   std::vector<std::uint8_t> asleep;
@@ -303,8 +312,9 @@ class Simulation {
   static void check_element_temperatures(const ToolBody& tool);
   // Empty slots, zero reaction and heat, scratch sized for the particles.
   void reset_tool_state();
-  // Evaluates the tool's contacts on the current state into the accumulators.
-  void join_tool();
+  // The tool's contacts on the current state, added into the accumulators
+  // (when the tool joins: set_tool(), or a restore without its state).
+  void evaluate_tool_contacts();
   void sum_tool_reaction();
   void update_heat(double dt_heat);
 
