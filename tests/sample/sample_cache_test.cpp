@@ -23,7 +23,8 @@ TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
                 {"material.0.conductivity_w_mk=4.5", "material.0.heat_capacity_j_kgk=297.9",
                  "simulation.threads=2", "simulation.time_scale=10.0",
                  "simulation.sleep.enabled=true", "simulation.sleep.rest_time_s=0.02",
-                 "drilling.feed_mm_min=25.0", "simulation.rayleigh_fraction=0.3"})),
+                 "drilling.feed_mm_min=25.0", "simulation.rayleigh_fraction=0.3",
+                 "sample.ice_wt_pct=5.0", "sample.zone.0.ice_wt_pct=4.0"})),
             key);
   // Shaping: the container, a zone, the shear modulus, the friction, the step.
   for (const char* change : {"sample.height_m=0.12", "sample.zone.0.diameter_m=0.0012",
@@ -39,6 +40,22 @@ TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
   EXPECT_EQ(sample_preparation_hash(simulation_only), key);
   simulation_only.simulation.rayleigh_fraction = 0.4;
   EXPECT_NE(sample_preparation_hash(simulation_only), key);
+}
+
+// The seven paper cases differ in conductivity, heat capacity, ice content,
+// feed and environment, none of which shapes the packing: one sample serves
+// them all, and each run still carries its own ice content.
+TEST(SampleCache, ThePaperCasesShareOneSample) {
+  const std::uint64_t key = sample_preparation_hash(paper_case());
+  for (const char* name :
+       {"air_0wt", "air_4wt", "air_5wt", "vacuum_3wt", "vacuum_4wt", "vacuum_5wt"}) {
+    const Scenario scenario =
+        load_scenario_file(std::string(CRYODRILL_SOURCE_DIR "/scenarios/paper/") + name + ".toml");
+    EXPECT_EQ(sample_preparation_hash(scenario), key) << name;
+  }
+  ASSERT_NE(
+      paper_case().sample->ice_wt_pct,
+      load_scenario_file(CRYODRILL_SOURCE_DIR "/scenarios/paper/air_5wt.toml").sample->ice_wt_pct);
 }
 
 TEST(SampleCache, OtherScenariosPassThrough) {

@@ -5,9 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
+#include <fstream>
+#include <numeric>
 #include <string>
 
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/sample/sample_particles.hpp"
 #include "cryodrill/scenario/build.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
@@ -198,6 +203,74 @@ TEST(SampleLoading, MissingParticleTableIsAnError) {
   EXPECT_THROW(simulation_from_sample(
                    load_scenario_string(scenario_text("", kWalls, kFrom), "run.toml", dir)),
                std::runtime_error);
+}
+
+// The ice content with `from`: [sample] zone_ice_wt_pct, one value per zone,
+// is read, checked and written back by the resolved TOML.
+TEST(SampleLoading, ZoneIceIsReadCheckedAndWritten) {
+  const fs::path dir = scratch("zone_ice_keys");
+  write_small_sample(dir);
+  const auto with = [&](const std::string& value) {
+    return scenario_text("", kWalls, std::string(kFrom) + "zone_ice_wt_pct = " + value + "\n");
+  };
+  const Scenario scenario = load_scenario_string(with("[3.0, 5]"), "run.toml", dir);
+  EXPECT_EQ(scenario.sample->zone_ice_wt_pct, (std::vector<double>{3.0, 5.0}));
+  const Scenario again = load_scenario_string(resolved_toml(scenario), "resolved.toml", dir);
+  EXPECT_EQ(again.sample->zone_ice_wt_pct, scenario.sample->zone_ice_wt_pct);
+
+  // Each refusal names the file, the line (the key is on line 28) and the key.
+  const auto error = [&](const std::string& value) {
+    try {
+      load_scenario_string(with(value), "run.toml", dir);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  EXPECT_NE(error("[3.0, 100.0]").find("run.toml:28"), std::string::npos) << error("[3.0, 100.0]");
+  EXPECT_NE(error("[3.0, 100.0]").find("sample.zone_ice_wt_pct[1]"), std::string::npos);
+  EXPECT_NE(error("3.0").find("sample.zone_ice_wt_pct"), std::string::npos) << error("3.0");
+  EXPECT_NE(error("[]").find("non-empty array"), std::string::npos) << error("[]");
+  EXPECT_NE(error("[\"3\"]").find("expected a number"), std::string::npos) << error("[\"3\"]");
+}
+
+// A run on a prepared sample carries the scenario's ice content, not the one
+// the sample was prepared with, so the paper's cases of 3, 4 and 5 wt% share
+// one cached sample (sample_cache.hpp) and still hold their own ice.
+TEST(SampleLoading, ARunTakesTheIceOfItsScenarioOverTheSamples) {
+  const fs::path dir = scratch("zone_ice_run");
+  write_small_sample(dir);  // its side file says 4 wt%
+  const auto initial_ice_kg = [&](const std::string& ice_line, const std::string& name) {
+    const Scenario scenario = load_scenario_string(
+        scenario_text("", kWalls,
+                      std::string(kFrom) + ice_line + "[simulation]\nduration_s = 1e-4\n"),
+        name + ".toml", dir);
+    RunOptions options;
+    options.output_dir = dir / name;
+    run_scenario(scenario, options);
+    std::ifstream in(dir / name / "summary.json");
+    return nlohmann::json::parse(in).at("ice").at("soil").at("initial_kg").get<double>();
+  };
+  const Simulation sim = simulation_from_sample(
+      load_scenario_string(scenario_text("", kWalls, kFrom), "run.toml", dir));
+  const double mass =
+      std::accumulate(sim.particles().mass.begin(), sim.particles().mass.end(), 0.0);
+  // The sum over particles in another order: equal to within round-off.
+  EXPECT_NEAR(initial_ice_kg("", "side_file"), 0.04 * mass, 1e-12 * mass);
+  EXPECT_NEAR(initial_ice_kg("zone_ice_wt_pct = [7.0]\n", "scenario"), 0.07 * mass, 1e-12 * mass);
+
+  // A sample with a zone the list does not cover is refused, naming the key.
+  SampleParticleData data = read_sample_particles(sample_particles_path(dir / "bed.ckpt"));
+  data.zone[5] = 1;
+  write_sample_particles(sample_particles_path(dir / "bed.ckpt"), data);
+  try {
+    initial_ice_kg("zone_ice_wt_pct = [7.0]\n", "short_list");
+    ADD_FAILURE() << "a zone beyond zone_ice_wt_pct ran";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("sample.zone_ice_wt_pct gives 1 zone"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("short_list.toml"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

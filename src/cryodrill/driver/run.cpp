@@ -90,8 +90,8 @@ void check_state(const Simulation& sim, double time_s) {
 }
 
 // Each particle's ice content (wt%) and zone by id: from the prepared
-// sample's side file, or [ice] ice_wt_pct and zone 0 for particles from
-// [particles].
+// sample's side file (the ice content from [sample] zone_ice_wt_pct where
+// given), or [ice] ice_wt_pct and zone 0 for particles from [particles].
 struct ParticleLabels {
   std::vector<double> ice_wt_pct;
   std::vector<double> zone;
@@ -101,14 +101,22 @@ ParticleLabels particle_labels(const Scenario& scenario, std::size_t count) {
                         std::vector<double>(count, 0.0)};
   if (!scenario.sample || scenario.sample->from.empty())
     return labels;
-  const SampleParticleData data =
-      read_sample_particles(sample_particles_path(scenario.sample->from));
+  const std::filesystem::path path = sample_particles_path(scenario.sample->from);
+  const SampleParticleData data = read_sample_particles(path);
+  const std::vector<double>& zone_ice = scenario.sample->zone_ice_wt_pct;
   for (std::size_t row = 0; row < data.size(); ++row) {
     if (data.id[row] >= count)
       throw std::runtime_error(fmt::format("{}: particle id {} beyond the sample's {} particles",
-                                           sample_particles_path(scenario.sample->from).string(),
-                                           data.id[row], count));
-    labels.ice_wt_pct[data.id[row]] = data.ice_wt_pct[row];
+                                           path.string(), data.id[row], count));
+    if (!zone_ice.empty() && static_cast<std::size_t>(data.zone[row]) >= zone_ice.size())
+      throw std::runtime_error(fmt::format(
+          "{}: sample.zone_ice_wt_pct gives {} zone{}, but the prepared sample {} has particles "
+          "in zone {} (counted from 0)",
+          scenario.source.string(), zone_ice.size(), zone_ice.size() == 1 ? "" : "s", path.string(),
+          data.zone[row]));
+    labels.ice_wt_pct[data.id[row]] = zone_ice.empty()
+                                          ? data.ice_wt_pct[row]
+                                          : zone_ice[static_cast<std::size_t>(data.zone[row])];
     labels.zone[data.id[row]] = data.zone[row];
   }
   return labels;
@@ -596,8 +604,8 @@ json RunSession::summary(const RunReport& report) const {
   json stages;
   for (int k = 0; k < static_cast<int>(Stage::kCount); ++k)
     stages[stage_name(static_cast<Stage>(k))] = sim().stage_seconds()[k];
-  // The rod and the output are timed by the drivers. Clocks are not part of a checkpoint: after a resume, every
-  // figure covers the last session only.
+  // The rod and the output are timed by the drivers. Clocks are not part of a checkpoint: after a
+  // resume, every figure covers the last session only.
   stages["tool_rod"] = drilling_ ? drilling_->rod_seconds() : 0.0;
   stages["output"] = output_seconds_ + (drilling_ ? drilling_->output_seconds() : 0.0);
   summary["stage_wall_time_s"] = stages;

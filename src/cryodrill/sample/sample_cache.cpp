@@ -38,6 +38,13 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
     shaping.sample->rayleigh_fraction.reset();
   }
   shaping.source = "sample";
+  // Nor does the ice content, which only labels the particles: the run takes
+  // it from the scenario ([sample] zone_ice_wt_pct), not from the cache.
+  if (shaping.sample) {
+    shaping.sample->ice_wt_pct = 0.0;
+    for (SampleZoneSettings& zone : shaping.sample->zones)
+      zone.ice_wt_pct = 0.0;
+  }
   // The preparation is isothermal: conductivities and heat capacities do not
   // shape it, so the paper's cases that differ only in them share a sample.
   for (MaterialSettings& material : shaping.materials) {
@@ -71,6 +78,8 @@ Scenario with_prepared_sample(const Scenario& scenario, const std::filesystem::p
   Scenario started = scenario;
   started.sample = SampleSettings{};
   started.sample->from = checkpoint;
+  for (const SampleZoneSettings& zone : sample.zones)
+    started.sample->zone_ice_wt_pct.push_back(zone.ice_wt_pct);
   WallSettings floor;
   floor.type = WallType::kPlane;
   floor.material = sample.wall_material;

@@ -954,7 +954,7 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
   if (const toml::node* from = table.get("from")) {
     // A prepared sample: the checkpoint must exist (it is read when the
     // simulation is built, which checks it against the materials).
-    const TableReader reader(origins, table, "sample", {"from"}, "with from");
+    const TableReader reader(origins, table, "sample", {"from", "zone_ice_wt_pct"}, "with from");
     const std::string text = to_string(origins, *from, "sample.from");
     if (text.empty())
       fail(origins.where(*from), "sample.from", "must not be empty");
@@ -966,6 +966,16 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
     if (error || !std::filesystem::is_regular_file(path, error))
       fail(origins.where(*from), "sample.from", fmt::format("file not found: {}", path.string()));
     sample.from = path;
+    if (const toml::node* ice = reader.find("zone_ice_wt_pct")) {
+      const toml::array* array = ice->as_array();
+      if (array == nullptr || array->empty())
+        fail(origins.where(*ice), "sample.zone_ice_wt_pct",
+             "expected a non-empty array of numbers, got " + type_name(*ice));
+      for (std::size_t i = 0; i < array->size(); ++i)
+        sample.zone_ice_wt_pct.push_back(to_number(origins, (*array)[i],
+                                                   fmt::format("sample.zone_ice_wt_pct[{}]", i),
+                                                   {0.0, true, 100.0, false}));
+    }
     return sample;
   }
 
@@ -1783,6 +1793,12 @@ std::string resolved_sample_toml(const SampleSettings& sample) {
   out += "\n[sample]\n";
   if (!sample.from.empty()) {
     line("from", quote(sample.from.string()));
+    if (!sample.zone_ice_wt_pct.empty()) {
+      std::string values;
+      for (double ice : sample.zone_ice_wt_pct)
+        values += (values.empty() ? "" : ", ") + format_number(ice);
+      line("zone_ice_wt_pct", "[" + values + "]");
+    }
     return out;
   }
   line("container_radius_m", format_number(sample.container_radius_m));

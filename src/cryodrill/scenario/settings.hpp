@@ -138,6 +138,10 @@ struct CompactionSettings {
 // prepare one (`cryodrill prepare`; docs/sample.md).
 struct SampleSettings {
   std::filesystem::path from;  // absolute after loading; empty: generate
+  // With `from`: the ice content of each of the prepared sample's zones (by
+  // zone number), in place of the one its side file gives; empty: the side
+  // file's. A cached sample is shared by cases that differ in ice content.
+  std::vector<double> zone_ice_wt_pct;
 
   double container_radius_m = 0.035;
   double height_m = 0.13;  // nominal height of the prepared bed
