@@ -51,6 +51,8 @@ class DrillingRecord {
   // A row of soil.csv, and the sample's and soil's peaks.
   void row(const DrillingRun& run, const IceInventory& ice);
 
+  // The sample region, in the tool's frame.
+  const SampleRegion& region() const { return region_; }
   // Which particles are in the sample now (store order).
   std::vector<bool> sample_mask(const DrillingRun& run) const;
   // summary.json's "drilling".

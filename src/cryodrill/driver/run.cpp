@@ -22,6 +22,7 @@
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/mesh/plane_section.hpp"
 #include "cryodrill/plot/run_figures.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/sample/sample_particles.hpp"
@@ -160,6 +161,23 @@ std::uint64_t run_settings_hash(const Scenario& scenario) {
   Scenario unnamed = scenario;
   unnamed.source.clear();
   return settings_hash(hashed_toml(unnamed));
+}
+
+// The tool as the section plane y = axis_y (the section figure's) cuts it, in
+// world (x, z). In the tool's frame that plane is sin(angle) x + cos(angle) y = 0.
+std::vector<plot::Outline> tool_section(const ToolBody& tool) {
+  const ToolPose& pose = tool.pose;
+  const double c = std::cos(pose.angle_rad), s = std::sin(pose.angle_rad);
+  TriangleMesh mesh = tool.mesh();
+  weld_vertices(mesh, 1e-9);  // an STL tool comes as separate triangles
+  std::vector<plot::Outline> outlines;
+  for (const SectionLoop& loop : plane_section(mesh, {s, c, 0.0}, 0.0)) {
+    plot::Outline outline;
+    for (const Vec3& q : loop.points)
+      outline.push_back({pose.axis_x_m + c * q.x - s * q.y, pose.tip_height_m + q.z});
+    outlines.push_back(std::move(outline));
+  }
+  return outlines;
 }
 
 // Everything the loop keeps besides the simulation, the drilling run and
@@ -632,20 +650,23 @@ json RunSession::summary(const RunReport& report) const {
 }
 
 // The figures (docs/figures.md); a figure that fails does not fail the run.
+// The section shows the tool as the plane through its axis cuts it (pipe,
+// flights, bit) and the sample region dashed.
 void RunSession::draw_figures() const {
   plot::RunFigureOptions figures;
   if (const ToolBody* tool = sim().tool()) {
-    // The tool's silhouette in the section: its bounding cylinder.
     const ToolPose& pose = tool->pose;
     figures.axis_x_m = pose.axis_x_m;
     figures.axis_y_m = pose.axis_y_m;
-    const double r = tool->bounding_radius_m();
-    const double bottom = pose.tip_height_m + tool->min_z_m();
-    const double top = pose.tip_height_m + tool->max_z_m();
-    figures.tool_outlines_m.push_back({{pose.axis_x_m - r, bottom},
-                                       {pose.axis_x_m + r, bottom},
-                                       {pose.axis_x_m + r, top},
-                                       {pose.axis_x_m - r, top}});
+    figures.tool_outlines_m = tool_section(*tool);
+    if (record_) {
+      const SampleRegion& region = record_->region();
+      const double x = pose.axis_x_m, z = pose.tip_height_m;
+      figures.region_outlines_m.push_back({{x - region.radius_m, z + region.z_min_m},
+                                           {x + region.radius_m, z + region.z_min_m},
+                                           {x + region.radius_m, z + region.z_max_m},
+                                           {x - region.radius_m, z + region.z_max_m}});
+    }
   }
   const std::string drawn = plot::describe_run_figures(plot::render_run_figures(dir_, figures));
   if (options_.progress)

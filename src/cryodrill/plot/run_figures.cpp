@@ -108,6 +108,9 @@ void section_final(const fs::path& input, const fs::path& output, const RunFigur
   plot.plane_y_m = options.axis_y_m;
   plot.axis_x_m = options.axis_x_m;
   plot.tool_outlines_m = options.tool_outlines_m;
+  plot.region_outlines_m = options.region_outlines_m;
+  if (!options.region_outlines_m.empty())
+    plot.title += " (dashed: the sample)";
   write_section_plot_png(output, particles, plot, options.section_size);
 }
 

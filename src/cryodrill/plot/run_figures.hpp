@@ -24,7 +24,8 @@ namespace cryodrill::plot {
 struct RunFigureOptions {
   double axis_x_m = 0.0;  // the drill axis; the section is the plane y = axis_y_m
   double axis_y_m = 0.0;
-  std::vector<Outline> tool_outlines_m;  // the tool's silhouette in that plane; optional
+  std::vector<Outline> tool_outlines_m;    // the tool's cut by that plane; optional
+  std::vector<Outline> region_outlines_m;  // the sample region in it, dashed; optional
   PngSize chart_size = {1200, 800};
   PngSize section_size = {1000, 1000};
 };

@@ -149,6 +149,23 @@ void draw_outlines(Canvas& canvas, const FigureStyle& style, const PlotFrame& fr
   }
 }
 
+void draw_regions(Canvas& canvas, const FigureStyle& style, const PlotFrame& frame,
+                  const std::vector<Outline>& regions) {
+  canvas.set_color({0.85, 0.1, 0.1});
+  canvas.set_line_width(1.5 * style.frame_width);
+  canvas.set_dash({8.0 * style.scale, 5.0 * style.scale});
+  for (const Outline& region : regions) {
+    if (region.size() < 2)
+      continue;
+    canvas.move_to(frame.pixel_x(region[0].x_m * kMm), frame.pixel_y(region[0].z_m * kMm));
+    for (std::size_t k = 1; k < region.size(); ++k)
+      canvas.line_to(frame.pixel_x(region[k].x_m * kMm), frame.pixel_y(region[k].z_m * kMm));
+    canvas.close_path();
+    canvas.stroke();
+  }
+  canvas.set_dash({});
+}
+
 }  // namespace
 
 std::size_t count_section_particles(const SectionParticles& particles, double plane_y_m) {
@@ -212,6 +229,7 @@ PlotFrame write_section_plot_png(const std::filesystem::path& path,
     canvas.fill();
   }
   draw_outlines(canvas, style, frame, plot.tool_outlines_m);
+  draw_regions(canvas, style, frame, plot.region_outlines_m);
   if (plot.axis_x_m) {
     const double x = frame.pixel_x(*plot.axis_x_m * kMm);
     canvas.set_color({0.15, 0.15, 0.15}, 0.7);

@@ -7,8 +7,9 @@
 // drawn, in mm, with equal scales on both axes. The colour map is viridis
 // over the temperature range (given, or the cut particles' range widened to
 // nice ticks); temperatures outside it take the end colours. Tool outlines
-// (polygons in the same (x, z) plane) are drawn on top in grey, and the drill
-// axis, when given, as a dashed line.
+// (polygons in the same (x, z) plane) are drawn on top in grey, regions (the
+// sample's) as dashed red polygons, and the drill axis, when given, as a
+// dashed line.
 #pragma once
 
 #include <filesystem>
@@ -43,7 +44,8 @@ struct SectionPlot {
   double plane_y_m = 0.0;                        // the section plane y = plane_y_m
   std::optional<double> axis_x_m;                // draws the drill axis x = axis_x_m, dashed
   std::optional<AxisRange> temperature_range_c;  // colour bar range; automatic when absent
-  std::vector<Outline> tool_outlines_m;          // drawn over the particles
+  std::vector<Outline> tool_outlines_m;          // drawn over the particles, filled grey
+  std::vector<Outline> region_outlines_m;        // drawn over those, dashed, not filled
 };
 
 // How many particles the plane cuts.
