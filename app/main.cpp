@@ -9,6 +9,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "cryodrill/etc/calibration.hpp"
+#include "cryodrill/io/numeric_csv.hpp"
+#include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 
@@ -46,10 +49,26 @@ int main(int argc, char** argv) {
   cryodrill::cli::add_compare_command(app);
   cryodrill::cli::add_status_command(app);
 
+  // Exit status: 0 done (or --help); 2 the input refused before any work (a
+  // bad option or value, a scenario, particle, STL, CSV or calibration file
+  // refused with its cause); 1 anything that failed later (a write, an
+  // unstable run, a stop that left a checkpoint).
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const cryodrill::ScenarioError& e) {
+    std::cerr << "cryodrill: error: " << e.what() << "\n";
+    return 2;
+  } catch (const cryodrill::CsvError& e) {
+    std::cerr << "cryodrill: error: " << e.what() << "\n";
+    return 2;
+  } catch (const cryodrill::MeshError& e) {
+    std::cerr << "cryodrill: error: " << e.what() << "\n";
+    return 2;
+  } catch (const cryodrill::CalibrationError& e) {
+    std::cerr << "cryodrill: error: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "cryodrill: error: " << e.what() << "\n";
     return 1;
