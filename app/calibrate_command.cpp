@@ -46,7 +46,7 @@ void add_calibrate_command(CLI::App& app) {
   calibrate->add_option("-o,--output", args->output_dir, "Directory for the report")
       ->capture_default_str();
   calibrate->add_option("--threads", args->threads, "OpenMP threads (design points in parallel)")
-      ->check(CLI::PositiveNumber);
+      ->check(kThreadCount);
   calibrate->callback([args] { calibrate_command(*args); });
 }
 

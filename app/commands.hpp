@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,19 @@ void add_sublimation_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 // status (status_command.cpp).
 void add_status_command(CLI::App& app);
+
+// A finite number: CLI11's ranges (PositiveNumber too) let NaN through.
+inline const CLI::Validator kFiniteNumber(
+    [](std::string& input) {
+      double value = 0.0;
+      if (!CLI::detail::lexical_cast(input, value) || !std::isfinite(value))
+        return "Value " + input + " is not a finite number";
+      return std::string();
+    },
+    "FINITE");
+// --threads: 1 to 4096, as simulation.threads (scenario_loader.cpp); many
+// more threads fail to start, and abort the run.
+inline const CLI::Validator kThreadCount = CLI::Range(1, 4096);
 
 // Shared by the verbs that read a scenario: the file (the built-in demo when
 // `path` is empty) with its --set overrides.

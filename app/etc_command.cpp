@@ -67,25 +67,30 @@ void add_etc_command(CLI::App& app) {
       ->capture_default_str();
   etc->add_option("--json", args->json, "Write the result as JSON to this file");
   etc->add_option("--line-power", args->line_power_w_m, "hotwire: power per unit length, W/m")
+      ->check(kFiniteNumber)
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   etc->add_option("--source-radius", args->source_radius_m,
                   "hotwire: particles with centres within this distance of the axis are heated, "
                   "m (default: one mean diameter)")
+      ->check(kFiniteNumber)
       ->check(CLI::PositiveNumber);
   etc->add_option("--z-min", args->z_min_m,
                   "hotwire: measure the band of particles with centres above this height, m "
-                  "(with --z-max; its contacts with the rest are cut)");
-  etc->add_option("--z-max", args->z_max_m, "hotwire: ... and below this height, m");
+                  "(with --z-max; its contacts with the rest are cut)")
+      ->check(kFiniteNumber);
+  etc->add_option("--z-max", args->z_max_m, "hotwire: ... and below this height, m")
+      ->check(kFiniteNumber);
   etc->add_option("--lateral-radius", args->lateral_radius_m,
                   "hotwire: the radius the window ends within, and whose particles give the heat "
                   "capacity, m (default: the bed's; the core of a zoned sample: its radius)")
+      ->check(kFiniteNumber)
       ->check(CLI::PositiveNumber);
   etc->add_option("--slabs", args->slabs, "steady: interior slabs for the uncertainty")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   etc->add_option("--threads", args->threads, "OpenMP threads (default: scenario, then OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kThreadCount);
   etc->add_option("--set", args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   etc->callback([args] { etc_command(*args); });
 }

@@ -44,7 +44,7 @@ void add_prepare_command(CLI::App& app) {
   prepare->add_option("-o,--output", args->sample, "Checkpoint to write (SAMPLE.ckpt)")->required();
   prepare
       ->add_option("--threads", args->threads, "OpenMP threads (default: scenario, then OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kThreadCount);
   prepare->add_option("--set", args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   prepare->callback([args] { prepare_command(*args); });
 }

@@ -44,9 +44,12 @@ void add_render_command(CLI::App& app) {
   render->add_option("run_dir", args->run_dir, "Run directory (cryodrill run -o RUN_DIR)")
       ->required()
       ->check(CLI::ExistingDirectory);
-  render->add_option("--axis-x-mm", args->axis_x_mm, "Drill axis x in mm (default 0)");
-  render->add_option("--axis-y-mm", args->axis_y_mm,
-                     "Drill axis y in mm: the section is the plane y = this (default 0)");
+  render->add_option("--axis-x-mm", args->axis_x_mm, "Drill axis x in mm (default 0)")
+      ->check(kFiniteNumber);
+  render
+      ->add_option("--axis-y-mm", args->axis_y_mm,
+                   "Drill axis y in mm: the section is the plane y = this (default 0)")
+      ->check(kFiniteNumber);
   render->callback([args] { render_command(*args); });
 }
 

@@ -100,7 +100,7 @@ void add_run_commands(CLI::App& app) {
       ->capture_default_str();
   run->add_option("--threads", run_args->threads,
                   "OpenMP threads (default: scenario, then OpenMP's)")
-      ->check(CLI::PositiveNumber);
+      ->check(kThreadCount);
   run->add_option("--set", run_args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
   run->callback([run_args] { run_command(*run_args); });
 
@@ -113,7 +113,7 @@ void add_run_commands(CLI::App& app) {
   resume
       ->add_option("--threads", resume_args->threads,
                    "OpenMP threads (default: OpenMP's; results do not depend on it)")
-      ->check(CLI::PositiveNumber);
+      ->check(kThreadCount);
   resume->callback([resume_args] { resume_command(*resume_args); });
 
   auto check_args = std::make_shared<RunArguments>();

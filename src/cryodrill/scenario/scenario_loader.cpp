@@ -41,6 +41,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kAbsoluteZeroC = -kCelsiusToKelvin;
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+// simulation.threads at most (as the CLI's --threads): above the cores of any
+// machine we run on; many more threads fail to start, and abort the run.
+constexpr std::int64_t kMaxThreads = 4096;
 
 [[noreturn]] void fail(const std::string& where, const std::string& key_path,
                        const std::string& what) {
@@ -484,7 +487,8 @@ SimulationSettings read_simulation(const Origins& origins, const toml::table& ta
       static_cast<int>(reader.integer("thermal_every", simulation.thermal_every, 0, kIntMax));
   simulation.neighbor_skin_m =
       reader.number("neighbor_skin_m", simulation.neighbor_skin_m, kNonNegative);
-  simulation.threads = static_cast<int>(reader.integer("threads", simulation.threads, 0, kIntMax));
+  simulation.threads =
+      static_cast<int>(reader.integer("threads", simulation.threads, 0, kMaxThreads));
   simulation.time_scale =
       reader.number("time_scale", simulation.time_scale, {1.0, true, 1.0e4, true});
   if (const toml::table* sleep = reader.subtable("sleep")) {
