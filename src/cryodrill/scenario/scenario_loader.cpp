@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -1316,15 +1317,74 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
   return tool;
 }
 
+// Two particles of a CSV may overlap by at most this fraction of the smaller
+// radius: a settled bed's contacts overlap by well under 1 %, Hertz contact
+// holds for small overlaps only, and two particles at one centre have no
+// contact normal (the first step made them NaN).
+constexpr double kMaxCsvOverlapFraction = 0.1;
+
+// The first pair of rows that overlap by more than kMaxCsvOverlapFraction,
+// found on a grid of cells twice the largest radius wide.
+std::optional<std::pair<std::size_t, std::size_t>> overlapping_rows(
+    const std::vector<ParticleRow>& rows) {
+  double max_radius = 0.0;
+  for (const ParticleRow& row : rows)
+    max_radius = std::max(max_radius, row.radius_m);
+  // Coordinates are within kMaxParticleCoordinateM, so cell indices fit.
+  const double cell = std::max(2.0 * max_radius, 1e-6);
+  using Cell = std::array<std::int64_t, 3>;
+  const auto cell_of = [&](const Vec3& x) {
+    return Cell{static_cast<std::int64_t>(std::floor(x.x / cell)),
+                static_cast<std::int64_t>(std::floor(x.y / cell)),
+                static_cast<std::int64_t>(std::floor(x.z / cell))};
+  };
+  std::map<Cell, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    cells[cell_of(rows[i].position_m)].push_back(i);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Cell c = cell_of(rows[i].position_m);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto found = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (found == cells.end())
+            continue;
+          for (const std::size_t j : found->second) {
+            if (j <= i)
+              continue;
+            const double overlap =
+                rows[i].radius_m + rows[j].radius_m - norm(rows[i].position_m - rows[j].position_m);
+            if (overlap > kMaxCsvOverlapFraction * std::min(rows[i].radius_m, rows[j].radius_m))
+              return std::pair{i, j};
+          }
+        }
+  }
+  return std::nullopt;
+}
+
 // The materials of a CSV's particles, in order of first appearance. The file
 // is read whole, so a bad row is refused here, at load, with its file:line
-// (and the scenario's csv key); so is a material no [[material]] declares.
+// (and the scenario's csv key); so is a material no [[material]] declares,
+// and two particles that overlap by more than kMaxCsvOverlapFraction.
 std::vector<std::string> csv_materials(const Scenario& scenario, const Place& particle_place) {
   std::vector<ParticleRow> rows;
   try {
     rows = read_particle_csv(scenario.particles.csv);
   } catch (const CsvError& error) {
     fail(particle_place.where, particle_place.path, error.what());
+  }
+  if (const auto pair = overlapping_rows(rows)) {
+    const ParticleRow& a = rows[pair->first];
+    const ParticleRow& b = rows[pair->second];
+    const double distance = norm(a.position_m - b.position_m);
+    fail(
+        particle_place.where, particle_place.path,
+        fmt::format("{}:{}: the particles of lines {} and {} overlap by {:.3g} % of the smaller "
+                    "radius (centres {:.6g} m apart, radii {:.6g} and {:.6g} m); at most {} % is "
+                    "allowed (a duplicated or misplaced row?)",
+                    scenario.particles.csv.string(), b.line, a.line, b.line,
+                    100.0 * (a.radius_m + b.radius_m - distance) / std::min(a.radius_m, b.radius_m),
+                    distance, a.radius_m, b.radius_m, 100.0 * kMaxCsvOverlapFraction));
   }
   std::vector<std::string> materials;
   for (const ParticleRow& row : rows) {
