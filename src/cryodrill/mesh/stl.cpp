@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -256,6 +257,37 @@ TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& o
         fmt::format("{}: the weld tolerance must be >= 0 (got {})", path.string(), tolerance));
   weld_vertices(mesh, tolerance);
   return mesh;
+}
+
+void require_tool_surface(const TriangleMesh& mesh, const std::filesystem::path& path) {
+  if (mesh.triangles.empty())
+    throw MeshError(
+        fmt::format("{}: the mesh has no triangle (none in the file, or none left once vertices "
+                    "closer than the weld tolerance are merged)",
+                    path.string()));
+
+  // Each edge a -> b counts +1, each b -> a -1: a closed surface leaves every
+  // edge at 0.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> balance;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      balance[{std::min(a, b), std::max(a, b)}] += a < b ? 1 : -1;
+    }
+  std::size_t open = 0;
+  std::pair<std::uint32_t, std::uint32_t> first{};
+  for (const auto& [edge, count] : balance)
+    if (count != 0 && open++ == 0)
+      first = edge;
+  if (open > 0) {
+    const Vec3& a = mesh.vertices[first.first];
+    const Vec3& b = mesh.vertices[first.second];
+    throw MeshError(fmt::format(
+        "{}: the mesh is not closed: {} edges are not met by a triangle on each side (one from "
+        "({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}) m); a tool must be the surface of "
+        "a solid (a missing or doubled triangle?)",
+        path.string(), open, a.x, a.y, a.z, b.x, b.y, b.z));
+  }
 }
 
 void write_stl(const TriangleMesh& mesh, const std::filesystem::path& path, StlFormat format,

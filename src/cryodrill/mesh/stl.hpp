@@ -41,6 +41,12 @@ enum class StlFormat { kBinary, kAscii };
 // missing keyword or "endsolid".
 TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& options = {});
 
+// Throws MeshError naming `path` unless `mesh` can be a tool's surface: it
+// has a triangle, and it is closed (each edge is met as often in one
+// direction as in the other, as on the surface of a solid or of several
+// solids that touch); the message gives an open edge's ends and the count.
+void require_tool_surface(const TriangleMesh& mesh, const std::filesystem::path& path);
+
 // Writes `mesh` (coordinates in m, divided by `scale` on the way out). Binary
 // stores floats; ASCII prints each double exactly (17 significant digits). The
 // binary header does not begin with "solid". Throws MeshError naming the file.

@@ -1275,6 +1275,17 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
       fail(origins.where(*stl), "tool.stl", fmt::format("file not found: {}", tool.stl.string()));
   }
   tool.stl_scale_m = reader.number("stl_scale_m", tool.stl_scale_m, kPositive);
+  // The mesh is read here, as the particle CSV is, so that a damaged or open
+  // one is refused at load (and by `cryodrill check`) with the key.
+  if (const toml::node* stl = reader.find("stl")) {
+    try {
+      StlReadOptions options;
+      options.scale = tool.stl_scale_m;
+      require_tool_surface(read_stl(tool.stl, options), tool.stl);
+    } catch (const MeshError& error) {
+      fail(origins.where(*stl), "tool.stl", error.what());
+    }
+  }
   const toml::table* auger = reader.subtable("auger");
   tool.auger = read_auger(origins, auger ? *auger : kEmptyTable);
   const toml::table* rod = reader.subtable("rod");
