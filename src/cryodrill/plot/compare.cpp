@@ -18,6 +18,10 @@ namespace cryodrill::plot {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The range of a measured temperature, C: absolute zero, and far above any
+// drilling test (squared errors of larger values overflow).
+constexpr double kAbsoluteZeroC = -273.15;
+constexpr double kMaxMeasuredC = 1.0e4;
 
 bool is_tmp_column(const std::string& name) {
   return name.starts_with("tmp_");
@@ -134,9 +138,17 @@ MeasurementComparison compare_with_measurement(const std::filesystem::path& simu
       comparison.simulated_only.push_back(name);
       continue;
     }
+    // A measured temperature must be one: not below absolute zero, nor so
+    // high that the squared errors overflow.
+    const std::vector<double> measured_c = measured.values(name);
+    for (std::size_t r = 0; r < measured_c.size(); ++r)
+      if (measured_c[r] < kAbsoluteZeroC || measured_c[r] > kMaxMeasuredC)
+        throw CsvError(fmt::format("{}:{}: column {}: {} is not a temperature in C ({} to {})",
+                                   measured_csv.string(), measured.lines[r], name, measured_c[r],
+                                   kAbsoluteZeroC, kMaxMeasuredC));
     try {
       comparison.tmps.push_back(compare_tmp_series(name, simulated_time_s, simulated.column(name),
-                                                   measured_time_s, measured.values(name)));
+                                                   measured_time_s, measured_c));
     } catch (const std::invalid_argument& error) {
       throw std::runtime_error(fmt::format("{}: {}", simulated_csv.string(), error.what()));
     }
