@@ -26,25 +26,54 @@ namespace cryodrill {
 
 namespace {
 
+// More centre points than this add nothing to the fit but runs.
+constexpr int kMaxCentrePoints = 100;
+
 [[noreturn]] void bad_key(const std::filesystem::path& file, const std::string& key,
-                          const std::string& problem) {
-  throw std::runtime_error(fmt::format("{}: {}: {}", file.string(), key, problem));
+                          const std::string& problem, const toml::node* node = nullptr) {
+  if (node != nullptr && node->source().begin.line > 0)
+    throw CalibrationError(
+        fmt::format("{}:{}: {}: {}", file.string(), node->source().begin.line, key, problem));
+  throw CalibrationError(fmt::format("{}: {}: {}", file.string(), key, problem));
 }
 
+// A finite number (an integer or a float).
 double number(const toml::node& node, const std::filesystem::path& file, const std::string& key) {
-  if (const auto v = node.value<double>())
-    return *v;
-  bad_key(file, key, "must be a number");
+  const auto v = node.is_number() ? node.value<double>() : std::nullopt;
+  if (!v)
+    bad_key(file, key, "must be a number", &node);
+  if (!std::isfinite(*v))
+    bad_key(file, key, fmt::format("must be finite (got {})", *v), &node);
+  return *v;
 }
 
 std::vector<double> numbers(const toml::node* node, const std::filesystem::path& file,
                             const std::string& key) {
   const toml::array* array = node ? node->as_array() : nullptr;
   if (!array)
-    bad_key(file, key, "must be an array of numbers");
+    bad_key(file, key, "must be an array of numbers", node);
   std::vector<double> out;
   for (const toml::node& item : *array)
     out.push_back(number(item, file, key));
+  return out;
+}
+
+std::string text(const toml::node& node, const std::filesystem::path& file,
+                 const std::string& key) {
+  const auto v = node.value<std::string>();
+  if (!v || !node.is_string())
+    bad_key(file, key, "must be a string", &node);
+  return *v;
+}
+
+std::vector<std::string> texts(const toml::node& node, const std::filesystem::path& file,
+                               const std::string& key) {
+  const toml::array* array = node.as_array();
+  if (!array)
+    bad_key(file, key, "must be an array of strings", &node);
+  std::vector<std::string> out;
+  for (const toml::node& item : *array)
+    out.push_back(text(item, file, key));
   return out;
 }
 
@@ -131,7 +160,8 @@ CalibrationSettings load_calibration_file(const std::filesystem::path& path) {
   try {
     root = toml::parse_file(path.string());
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path.string(), e.description()));
+    throw CalibrationError(
+        fmt::format("{}:{}: {}", path.string(), e.source().begin.line, e.description()));
   }
   CalibrationSettings s;
   s.source = path;
@@ -139,79 +169,108 @@ CalibrationSettings load_calibration_file(const std::filesystem::path& path) {
   for (const auto& [key, node] : root) {
     const std::string name(key.str());
     if (name == "scenario") {
-      const auto v = node.value<std::string>();
-      if (!v)
-        bad_key(path, name, "must be a path");
-      s.scenario = (base / *v).lexically_normal();
+      s.scenario = (base / text(node, path, name)).lexically_normal();
     } else if (name == "material") {
-      s.material = node.value<std::string>().value_or("");
+      s.material = text(node, path, name);
     } else if (name == "zones") {
-      if (const toml::array* a = node.as_array())
-        for (const toml::node& z : *a)
-          s.zones.push_back(z.value<std::string>().value_or(""));
+      s.zones = texts(node, path, name);
     } else if (name == "targets_w_mk") {
       s.targets_w_mk = numbers(&node, path, name);
+      for (const double t : s.targets_w_mk)
+        if (!(t > 0.0))
+          bad_key(path, name, "every target must be > 0", &node);
     } else if (name == "target_names") {
-      if (const toml::array* a = node.as_array())
-        for (const toml::node& z : *a)
-          s.target_names.push_back(z.value<std::string>().value_or(""));
+      s.target_names = texts(node, path, name);
     } else if (name == "centre_points") {
-      s.centre_points = static_cast<int>(number(node, path, name));
+      const double points = number(node, path, name);
+      if (!node.is_integer() || points < 1.0 || points > kMaxCentrePoints)
+        bad_key(path, name, fmt::format("must be an integer from 1 to {}", kMaxCentrePoints),
+                &node);
+      s.centre_points = static_cast<int>(points);
     } else if (name == "log_scale") {
       const auto v = node.value<bool>();
-      if (!v)
-        bad_key(path, name, "must be true or false");
+      if (!v || !node.is_boolean())
+        bad_key(path, name, "must be true or false", &node);
       s.log_scale = *v;
     } else if (name == "method") {
-      s.etc.method = etc_method_from_string(node.value<std::string>().value_or(""));
+      try {
+        s.etc.method = etc_method_from_string(text(node, path, name));
+      } catch (const std::invalid_argument& error) {
+        bad_key(path, name, error.what(), &node);
+      }
     } else if (name == "line_power_w_m") {
       s.etc.hotwire.line_power_w_m = number(node, path, name);
+      if (!(s.etc.hotwire.line_power_w_m > 0.0))
+        bad_key(path, name, "must be > 0", &node);
     } else if (name == "source_radius_m") {
       s.etc.hotwire.source_radius_m = number(node, path, name);
+      if (!(s.etc.hotwire.source_radius_m >= 0.0))
+        bad_key(path, name, "must be >= 0 (0: one mean diameter)", &node);
     } else if (name == "factors") {
       const toml::table* factors = node.as_table();
       if (!factors)
-        bad_key(path, name, "must be a table");
+        bad_key(path, name, "must be a table", &node);
       for (const auto& [factor_key, factor_node] : *factors) {
         const std::string factor(factor_key.str());
         const auto it = std::find(kFactorNames.begin(), kFactorNames.end(), factor);
         if (it == kFactorNames.end())
           bad_key(path, "factors." + factor,
-                  "unknown factor (conductivity_w_mk, shear_modulus_pa, diameter_m)");
+                  "unknown factor (conductivity_w_mk, shear_modulus_pa, diameter_m)", &factor_node);
         CalibrationFactor& f = s.factors[it - kFactorNames.begin()];
         const toml::table* t = factor_node.as_table();
         if (!t)
-          bad_key(path, "factors." + factor, "must be a table with range = [low, high]");
-        const std::vector<double> range =
-            numbers(t->get("range"), path, "factors." + factor + ".range");
+          bad_key(path, "factors." + factor, "must be a table with range = [low, high]",
+                  &factor_node);
+        for (const auto& [factor_field, field_node] : *t)
+          if (factor_field.str() != "range" && factor_field.str() != "fixed")
+            bad_key(path, fmt::format("factors.{}.{}", factor, factor_field.str()),
+                    "unknown key (range, fixed)", &field_node);
+        const std::string range_key = "factors." + factor + ".range";
+        const std::vector<double> range = numbers(t->get("range"), path, range_key);
         if (range.size() != 2 || !(range[0] > 0.0) || !(range[1] > range[0]))
-          bad_key(path, "factors." + factor + ".range", "must be [low, high] with 0 < low < high");
+          bad_key(path, range_key, "must be [low, high] with 0 < low < high", t->get("range"));
         f.low = range[0];
         f.high = range[1];
         if (const toml::node* fixed = t->get("fixed")) {
           f.fixed = number(*fixed, path, "factors." + factor + ".fixed");
           if (*f.fixed < f.low || *f.fixed > f.high)
-            bad_key(path, "factors." + factor + ".fixed", "must lie within the range");
+            bad_key(path, "factors." + factor + ".fixed", "must lie within the range", fixed);
         }
       }
     } else {
-      bad_key(path, name, "unknown key");
+      bad_key(path, name, "unknown key", &node);
     }
   }
   if (s.scenario.empty())
     bad_key(path, "scenario", "required");
   if (s.targets_w_mk.empty())
-    bad_key(path, "targets_w_mk", "at least one target is required");
-  for (const double t : s.targets_w_mk)
-    if (!(t > 0.0))
-      bad_key(path, "targets_w_mk", "every target must be > 0");
+    bad_key(path, "targets_w_mk", "at least one target is required", root.get("targets_w_mk"));
   if (!s.target_names.empty() && s.target_names.size() != s.targets_w_mk.size())
-    bad_key(path, "target_names", "one name per target");
+    bad_key(path, "target_names", "one name per target", root.get("target_names"));
   for (int i = 0; i < kFactors; ++i)
     if (s.factors[i].high <= 0.0)
       bad_key(path, std::string("factors.") + kFactorNames[i], "required (range = [low, high])");
-  if (s.centre_points < 1)
-    bad_key(path, "centre_points", "must be >= 1");
+
+  // The scenario, its material and zones, checked now rather than when the
+  // first virtual test needs them.
+  Scenario scenario;
+  try {
+    scenario = load_scenario_file(s.scenario);
+  } catch (const ScenarioError& error) {
+    bad_key(path, "scenario", error.what(), root.get("scenario"));
+  }
+  if (std::none_of(scenario.materials.begin(), scenario.materials.end(),
+                   [&](const MaterialSettings& m) { return m.name == s.material; }))
+    bad_key(path, "material",
+            fmt::format("\"{}\" is not a [[material]] of {}", s.material, s.scenario.string()),
+            root.get("material"));
+  for (const std::string& zone : s.zones)
+    if (!scenario.sample ||
+        std::none_of(scenario.sample->zones.begin(), scenario.sample->zones.end(),
+                     [&](const SampleZoneSettings& z) { return z.name == zone; }))
+      bad_key(path, "zones",
+              fmt::format("\"{}\" is not a [[sample.zone]] of {}", zone, s.scenario.string()),
+              root.get("zones"));
   return s;
 }
 

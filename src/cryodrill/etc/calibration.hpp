@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,16 @@ struct CalibrationSettings {
   std::filesystem::path source;  // the calibration file
 };
 
-// Reads a calibration TOML file (docs/etc.md). Throws std::runtime_error
-// naming the file and key for a missing or bad value.
+// A calibration file refused: the message names the file, the line of the
+// key (when the key is there) and the key.
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads a calibration TOML file (docs/etc.md), and the scenario it names to
+// check its material and zones. Throws CalibrationError for a missing or bad
+// value: `<file>:<line>: <key>: <problem>`.
 CalibrationSettings load_calibration_file(const std::filesystem::path& path);
 
 using FactorValues = std::array<double, kFactors>;  // k (W/mK), G (Pa), d (m)
