@@ -133,6 +133,47 @@ TEST(Cli, SigtermStopsWithACheckpointAndResumeContinues) {
             read(dir / "whole" / "particles_final.csv"));
 }
 
+// SIGTERM while a checkpoint is being written. checkpoint.ckpt.tmp is made a
+// named pipe before the run, so that the run's first periodic checkpoint
+// (due after 0.2 s of wall time) blocks inside its write until the test
+// reads the pipe; the signal is sent while it is blocked there. The run must
+// finish that checkpoint whole (the test keeps what it read), then stop with a
+// second one and the way on; both load, and resuming from either ends as a
+// run that was never stopped, bit for bit.
+TEST(Cli, SigtermDuringACheckpointWriteLeavesItWholeAndResumeContinues) {
+  const fs::path dir = scratch("sigterm_checkpoint");
+  std::string bed = kSmallBed;
+  bed.replace(bed.find("duration_s = 0.002"), 18, "duration_s = 0.4");
+  bed.replace(bed.find("[output]"), 8, "[output]\ncheckpoint_every_wall_s = 0.2");
+  write(dir / "bed.toml", bed);
+  const std::string run =
+      std::string(CRYODRILL_CLI) + " run " + (dir / "bed.toml").string() + " --threads 1 -o ";
+  fs::create_directories(dir / "stopped");
+  const std::string pipe = (dir / "stopped" / "checkpoint.ckpt.tmp").string();
+  const Result stopped =
+      cryodrill::test::run_shell("mkfifo " + pipe + " && (" + run + (dir / "stopped").string() +
+                                 " & pid=$!; sleep 1.5; kill -TERM $pid; timeout 60 cat " + pipe +
+                                 " > " + (dir / "during.ckpt").string() + "; wait $pid)");
+  ASSERT_NE(stopped.status, 0) << stopped.output;
+  ASSERT_NE(stopped.output.find("continue with `cryodrill resume"), std::string::npos)
+      << stopped.output;
+  ASSERT_GT(fs::file_size(dir / "during.ckpt"), 0u);
+  ASSERT_TRUE(fs::is_regular_file(dir / "stopped" / "checkpoint.ckpt"));
+
+  // The checkpoint written as the signal came, resumed in a copy of the run.
+  fs::copy(dir / "stopped", dir / "from_during", fs::copy_options::recursive);
+  fs::copy_file(dir / "during.ckpt", dir / "from_during" / "checkpoint.ckpt",
+                fs::copy_options::overwrite_existing);
+  ASSERT_EQ(cryodrill::test::run_shell(run + (dir / "whole").string()).status, 0);
+  for (const char* resumed : {"stopped", "from_during"}) {
+    const Result r = cli("resume " + (dir / resumed).string() + " --threads 1");
+    ASSERT_EQ(r.status, 0) << resumed << ": " << r.output;
+    EXPECT_EQ(read(dir / resumed / "particles_final.csv"),
+              read(dir / "whole" / "particles_final.csv"))
+        << resumed;
+  }
+}
+
 TEST(Cli, RunContinuesFromItsOwnParticleCsv) {
   // particles_final.csv is a valid [particles] csv input: a second run starts
   // where the first ended, with the same particles and temperatures.

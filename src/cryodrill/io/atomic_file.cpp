@@ -13,9 +13,14 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   std::filesystem::path temporary = path;
   temporary += ".tmp";
   {
+    errno = 0;
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error(fmt::format("{}: cannot open for writing", temporary.string()));
+    if (!out) {
+      // errno is the open's (the directory removed, or not a directory).
+      const std::string cause = errno != 0 ? std::generic_category().message(errno) : "";
+      throw std::runtime_error(fmt::format("{}: cannot open for writing{}{}", temporary.string(),
+                                           cause.empty() ? "" : ": ", cause));
+    }
     errno = 0;
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.close();

@@ -1,5 +1,8 @@
 #include "cryodrill/io/csv_table.hpp"
 
+#include <cerrno>
+#include <system_error>
+
 #include <stdexcept>
 #include <utility>
 
@@ -67,11 +70,15 @@ void CsvTable::add_row(const std::vector<double>& values) {
                                             path_.string(), values.size(), columns_.size()));
   }
 
-  // Format the line whole, then write and flush it.
+  // Format the line whole, then write and flush it; errno names the cause
+  // of a failure (a full disk, a size limit).
+  errno = 0;
   out_ << fmt::format("{}\n", fmt::join(values, ","));
   out_.flush();
   if (!out_) {
-    throw std::runtime_error(fmt::format("{}: write failed", path_.string()));
+    const std::string cause = errno != 0 ? std::generic_category().message(errno) : "";
+    throw std::runtime_error(
+        fmt::format("{}: write failed{}{}", path_.string(), cause.empty() ? "" : ": ", cause));
   }
   ++rows_;
 }
