@@ -187,28 +187,6 @@ ParticleRow parse_row(const std::filesystem::path& path, int line,
     if (column == Column::kRadius && number <= 0.0) {
       fail(path, line, name, fmt::format("radius must be > 0, got {}", field));
     }
-    // Magnitudes no bed has, which would overflow the neighbour grid or the
-    // first step: bounded here, with the row, rather than failing later.
-    const bool position = column == Column::kX || column == Column::kY || column == Column::kZ;
-    const bool velocity = column == Column::kVx || column == Column::kVy || column == Column::kVz;
-    const bool spin = column == Column::kWx || column == Column::kWy || column == Column::kWz;
-    if (position && std::abs(number) > kMaxParticleCoordinateM) {
-      fail(
-          path, line, name,
-          fmt::format("{} m is farther than {} m from the origin", field, kMaxParticleCoordinateM));
-    }
-    if (column == Column::kRadius && number > kMaxParticleRadiusM) {
-      fail(path, line, name, fmt::format("radius {} m is above {} m", field, kMaxParticleRadiusM));
-    }
-    if (velocity && std::abs(number) > kMaxParticleSpeedMS) {
-      fail(path, line, name,
-           fmt::format("{} m/s is faster than {} m/s (a run stops as unstable above it)", field,
-                       kMaxParticleSpeedMS));
-    }
-    if (spin && std::abs(number) > kMaxParticleSpinRadS) {
-      fail(path, line, name,
-           fmt::format("{} rad/s is above {} rad/s", field, kMaxParticleSpinRadS));
-    }
     if (column == Column::kTemperature && number < -kCelsiusToKelvin) {
       fail(path, line, name, fmt::format("{} is below absolute zero", field));
     }

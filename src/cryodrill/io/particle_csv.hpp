@@ -35,18 +35,9 @@ struct ParticleRow {
   int line = 0;  // the file line it was read from (for messages)
 };
 
-// Bounds of a row's values, beyond which no bed lies: coordinates (m, each
-// axis), the radius (m), each velocity component (m/s: the run's own limit of
-// a stable flow, sim/run.cpp) and each angular velocity component (rad/s).
-inline constexpr double kMaxParticleCoordinateM = 1.0e3;
-inline constexpr double kMaxParticleRadiusM = 1.0;
-inline constexpr double kMaxParticleSpeedMS = 50.0;
-inline constexpr double kMaxParticleSpinRadS = 1.0e6;
-
 // Reads a particle CSV, rows in file order; errors (missing file, missing or
-// unknown column, bad or non-finite number, missing field, radius <= 0, a
-// value beyond the bounds above) are CsvError with the message
-// `<file>:<line>: <column>: <problem>`.
+// unknown column, bad or non-finite number, missing field, radius <= 0) are
+// CsvError with the message `<file>:<line>: <column>: <problem>`.
 std::vector<ParticleRow> read_particle_csv(const std::filesystem::path& path);
 
 // Writes particles sorted by id, with an `id` column first; temperatures in C.

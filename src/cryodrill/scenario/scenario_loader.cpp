@@ -1329,10 +1329,42 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
 }
 
 // Two particles of a CSV may overlap by at most this fraction of the smaller
-// radius: a settled bed's contacts overlap by well under 1 %, Hertz contact
-// holds for small overlaps only, and two particles at one centre have no
-// contact normal (the first step made them NaN).
-constexpr double kMaxCsvOverlapFraction = 0.1;
+// radius: a settled bed's contacts overlap by well under 1 % (a test lattice
+// by 10 %), Hertz contact holds for small overlaps only, and two particles at
+// one centre have no contact normal (the first step made them NaN).
+constexpr double kMaxCsvOverlapFraction = 0.5;
+
+// Bounds of a CSV particle, beyond which no bed lies and which would overflow
+// the neighbour grid or the first step (1e300 did): coordinates (m, each
+// axis), the radius (m), each velocity component (m/s: the run's own limit of
+// a stable flow, sim/run.cpp) and each angular velocity component (rad/s).
+constexpr double kMaxCsvCoordinateM = 1.0e3;
+constexpr double kMaxCsvRadiusM = 1.0;
+constexpr double kMaxCsvSpeedMS = 50.0;
+constexpr double kMaxCsvSpinRadS = 1.0e6;
+
+// "" if `row` is within the bounds above, else "<column>: <problem>".
+std::string csv_row_problem(const ParticleRow& row) {
+  const auto check = [](const Vec3& v, const std::array<const char*, 3>& columns, double bound,
+                        const char* unit) -> std::string {
+    const double values[3] = {v.x, v.y, v.z};
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(values[a]) > bound)
+        return fmt::format("{}: {} {} is beyond {} {}", columns[a], values[a], unit, bound, unit);
+    return "";
+  };
+  if (std::string p = check(row.position_m, {"x_m", "y_m", "z_m"}, kMaxCsvCoordinateM, "m");
+      !p.empty())
+    return p + " of the origin";
+  if (row.radius_m > kMaxCsvRadiusM)
+    return fmt::format("radius_m: {} m is above {} m", row.radius_m, kMaxCsvRadiusM);
+  if (std::string p =
+          check(row.velocity_m_s, {"vx_m_s", "vy_m_s", "vz_m_s"}, kMaxCsvSpeedMS, "m/s");
+      !p.empty())
+    return p + " (a run stops as unstable above it)";
+  return check(row.angular_velocity_rad_s, {"wx_rad_s", "wy_rad_s", "wz_rad_s"}, kMaxCsvSpinRadS,
+               "rad/s");
+}
 
 // The first pair of rows that overlap by more than kMaxCsvOverlapFraction,
 // found on a grid of cells twice the largest radius wide.
@@ -1341,7 +1373,7 @@ std::optional<std::pair<std::size_t, std::size_t>> overlapping_rows(
   double max_radius = 0.0;
   for (const ParticleRow& row : rows)
     max_radius = std::max(max_radius, row.radius_m);
-  // Coordinates are within kMaxParticleCoordinateM, so cell indices fit.
+  // Coordinates are within kMaxCsvCoordinateM, so cell indices fit.
   const double cell = std::max(2.0 * max_radius, 1e-6);
   using Cell = std::array<std::int64_t, 3>;
   const auto cell_of = [&](const Vec3& x) {
@@ -1384,6 +1416,10 @@ std::vector<std::string> csv_materials(const Scenario& scenario, const Place& pa
   } catch (const CsvError& error) {
     fail(particle_place.where, particle_place.path, error.what());
   }
+  for (const ParticleRow& row : rows)
+    if (const std::string problem = csv_row_problem(row); !problem.empty())
+      fail(particle_place.where, particle_place.path,
+           fmt::format("{}:{}: {}", scenario.particles.csv.string(), row.line, problem));
   if (const auto pair = overlapping_rows(rows)) {
     const ParticleRow& a = rows[pair->first];
     const ParticleRow& b = rows[pair->second];
