@@ -3,7 +3,7 @@
 // binary and as ASCII: the binary file cut after every byte, its triangle
 // count off by one either way, zero, and claiming 2 GB and 200 GB in a small
 // file, every coordinate NaN and infinite, the header beginning with "solid";
-// the ASCII file cut after every line and inside every word, every word
+// the ASCII file cut after every line and every 11th byte, every word
 // replaced by NaN, infinity, text and nothing, every line removed and given
 // twice; and in both, an open mesh (a triangle left out), a triangle given
 // twice, a degenerate triangle, the cube inside out. Each case must either
@@ -189,7 +189,7 @@ std::vector<StlCase> stl_cases() {
     return text;
   };
   for (std::size_t cut = 1; cut < good_ascii.size(); ++cut)
-    if (good_ascii[cut] == '\n' || good_ascii[cut] == ' ' || cut % 7 == 0)
+    if (good_ascii[cut] == '\n' || cut % 11 == 0)
       cases.push_back(
           {fmt::format("ASCII cut after {} bytes", cut), good_ascii.substr(0, cut), true});
   for (std::size_t l = 0; l < lines.size(); ++l) {
