@@ -25,6 +25,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -41,6 +42,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kAbsoluteZeroC = -kCelsiusToKelvin;
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
+// simulation.threads at most (as the CLI's --threads): above the cores of any
+// machine we run on; many more threads fail to start, and abort the run.
+constexpr std::int64_t kMaxThreads = 4096;
 
 [[noreturn]] void fail(const std::string& where, const std::string& key_path,
                        const std::string& what) {
@@ -484,7 +488,8 @@ SimulationSettings read_simulation(const Origins& origins, const toml::table& ta
       static_cast<int>(reader.integer("thermal_every", simulation.thermal_every, 0, kIntMax));
   simulation.neighbor_skin_m =
       reader.number("neighbor_skin_m", simulation.neighbor_skin_m, kNonNegative);
-  simulation.threads = static_cast<int>(reader.integer("threads", simulation.threads, 0, kIntMax));
+  simulation.threads =
+      static_cast<int>(reader.integer("threads", simulation.threads, 0, kMaxThreads));
   simulation.time_scale =
       reader.number("time_scale", simulation.time_scale, {1.0, true, 1.0e4, true});
   if (const toml::table* sleep = reader.subtable("sleep")) {
@@ -1280,6 +1285,17 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
       fail(origins.where(*stl), "tool.stl", fmt::format("file not found: {}", tool.stl.string()));
   }
   tool.stl_scale_m = reader.number("stl_scale_m", tool.stl_scale_m, kPositive);
+  // The mesh is read here, as the particle CSV is, so that a damaged or open
+  // one is refused at load (and by `cryodrill check`) with the key.
+  if (const toml::node* stl = reader.find("stl")) {
+    try {
+      StlReadOptions options;
+      options.scale = tool.stl_scale_m;
+      require_tool_surface(read_stl(tool.stl, options), tool.stl);
+    } catch (const MeshError& error) {
+      fail(origins.where(*stl), "tool.stl", error.what());
+    }
+  }
   const toml::table* auger = reader.subtable("auger");
   tool.auger = read_auger(origins, auger ? *auger : kEmptyTable);
   const toml::table* rod = reader.subtable("rod");
@@ -1322,15 +1338,110 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
   return tool;
 }
 
+// Two particles of a CSV may overlap by at most this fraction of the smaller
+// radius: a settled bed's contacts overlap by well under 1 % (a test lattice
+// by 10 %), Hertz contact holds for small overlaps only, and two particles at
+// one centre have no contact normal (the first step made them NaN).
+constexpr double kMaxCsvOverlapFraction = 0.5;
+
+// Bounds of a CSV particle, beyond which no bed lies and which would overflow
+// the neighbour grid or the first step (1e300 did): coordinates (m, each
+// axis), the radius (m), each velocity component (m/s: the run's own limit of
+// a stable flow, sim/run.cpp) and each angular velocity component (rad/s).
+constexpr double kMaxCsvCoordinateM = 1.0e3;
+constexpr double kMaxCsvRadiusM = 1.0;
+constexpr double kMaxCsvSpeedMS = 50.0;
+constexpr double kMaxCsvSpinRadS = 1.0e6;
+
+// "" if `row` is within the bounds above, else "<column>: <problem>".
+std::string csv_row_problem(const ParticleRow& row) {
+  const auto check = [](const Vec3& v, const std::array<const char*, 3>& columns, double bound,
+                        const char* unit) -> std::string {
+    const double values[3] = {v.x, v.y, v.z};
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(values[a]) > bound)
+        return fmt::format("{}: {} {} is beyond {} {}", columns[a], values[a], unit, bound, unit);
+    return "";
+  };
+  if (std::string p = check(row.position_m, {"x_m", "y_m", "z_m"}, kMaxCsvCoordinateM, "m");
+      !p.empty())
+    return p + " of the origin";
+  if (row.radius_m > kMaxCsvRadiusM)
+    return fmt::format("radius_m: {} m is above {} m", row.radius_m, kMaxCsvRadiusM);
+  if (std::string p =
+          check(row.velocity_m_s, {"vx_m_s", "vy_m_s", "vz_m_s"}, kMaxCsvSpeedMS, "m/s");
+      !p.empty())
+    return p + " (a run stops as unstable above it)";
+  return check(row.angular_velocity_rad_s, {"wx_rad_s", "wy_rad_s", "wz_rad_s"}, kMaxCsvSpinRadS,
+               "rad/s");
+}
+
+// The first pair of rows that overlap by more than kMaxCsvOverlapFraction,
+// found on a grid of cells twice the largest radius wide.
+std::optional<std::pair<std::size_t, std::size_t>> overlapping_rows(
+    const std::vector<ParticleRow>& rows) {
+  double max_radius = 0.0;
+  for (const ParticleRow& row : rows)
+    max_radius = std::max(max_radius, row.radius_m);
+  // Coordinates are within kMaxCsvCoordinateM, so cell indices fit.
+  const double cell = std::max(2.0 * max_radius, 1e-6);
+  using Cell = std::array<std::int64_t, 3>;
+  const auto cell_of = [&](const Vec3& x) {
+    return Cell{static_cast<std::int64_t>(std::floor(x.x / cell)),
+                static_cast<std::int64_t>(std::floor(x.y / cell)),
+                static_cast<std::int64_t>(std::floor(x.z / cell))};
+  };
+  std::map<Cell, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    cells[cell_of(rows[i].position_m)].push_back(i);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Cell c = cell_of(rows[i].position_m);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto found = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (found == cells.end())
+            continue;
+          for (const std::size_t j : found->second) {
+            if (j <= i)
+              continue;
+            const double overlap =
+                rows[i].radius_m + rows[j].radius_m - norm(rows[i].position_m - rows[j].position_m);
+            if (overlap > kMaxCsvOverlapFraction * std::min(rows[i].radius_m, rows[j].radius_m))
+              return std::pair{i, j};
+          }
+        }
+  }
+  return std::nullopt;
+}
+
 // The materials of a CSV's particles, in order of first appearance. The file
 // is read whole, so a bad row is refused here, at load, with its file:line
-// (and the scenario's csv key); so is a material no [[material]] declares.
+// (and the scenario's csv key); so is a material no [[material]] declares,
+// and two particles that overlap by more than kMaxCsvOverlapFraction.
 std::vector<std::string> csv_materials(const Scenario& scenario, const Place& particle_place) {
   std::vector<ParticleRow> rows;
   try {
     rows = read_particle_csv(scenario.particles.csv);
   } catch (const CsvError& error) {
     fail(particle_place.where, particle_place.path, error.what());
+  }
+  for (const ParticleRow& row : rows)
+    if (const std::string problem = csv_row_problem(row); !problem.empty())
+      fail(particle_place.where, particle_place.path,
+           fmt::format("{}:{}: {}", scenario.particles.csv.string(), row.line, problem));
+  if (const auto pair = overlapping_rows(rows)) {
+    const ParticleRow& a = rows[pair->first];
+    const ParticleRow& b = rows[pair->second];
+    const double distance = norm(a.position_m - b.position_m);
+    fail(
+        particle_place.where, particle_place.path,
+        fmt::format("{}:{}: the particles of lines {} and {} overlap by {:.3g} % of the smaller "
+                    "radius (centres {:.6g} m apart, radii {:.6g} and {:.6g} m); at most {} % is "
+                    "allowed (a duplicated or misplaced row?)",
+                    scenario.particles.csv.string(), b.line, a.line, b.line,
+                    100.0 * (a.radius_m + b.radius_m - distance) / std::min(a.radius_m, b.radius_m),
+                    distance, a.radius_m, b.radius_m, 100.0 * kMaxCsvOverlapFraction));
   }
   std::vector<std::string> materials;
   for (const ParticleRow& row : rows) {
