@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/build.hpp"
 #include "support/cli.hpp"
 #include "support/csv_mutations.hpp"
 

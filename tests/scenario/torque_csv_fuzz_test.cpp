@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "cryodrill/drilling/drilling_settings.hpp"
+#include "cryodrill/scenario/drilling_settings.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
 #include "support/csv_mutations.hpp"

@@ -18,8 +18,8 @@
 #include <functional>
 #include <string>
 
+#include "cryodrill/driver/run.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
-#include "cryodrill/sim/run.hpp"
 #include "support/cli.hpp"
 
 namespace cryodrill {
