@@ -1,7 +1,8 @@
 // The figures of a run directory from its CSVs: a tiny hand-written run
 // directory gives all four PNGs, a missing input skips its figure without
 // stopping the others, and an unwritable figure is reported as failed with
-// its file named. Also `cryodrill render` on the same directory.
+// its file named. Also `cryodrill render` on the same directory, and the
+// TMP grid of several runs (the paper's Fig. 7 and 9).
 #include "cryodrill/plot/run_figures.hpp"
 
 #include <gtest/gtest.h>
@@ -131,6 +132,48 @@ TEST(RunFigures, RenderCommand) {
   EXPECT_NE(failed.output.find("tmp_temperatures.png"), std::string::npos) << failed.output;
 
   EXPECT_NE(test::cli("render " + (dir / "no_such_dir").string()).status, 0);
+}
+
+// Four runs, 2 x 2: each in its own cell, row by row, every panel on the
+// axes of all four (the hottest run's -80 C and the last run's 60 s inside).
+TEST(RunFigures, TmpGridPutsEachRunInItsPanelOnCommonAxes) {
+  std::vector<fs::path> runs;
+  for (int k = 0; k < 4; ++k)
+    runs.push_back(tiny_run_dir("tmp_grid_" + std::to_string(k)));
+  test::write_text(runs[3] / "tool_thermal.csv",
+                   "time_s,tmp_e2_c\n0,-196\n60,-170\n");  // a longer, cooler case
+  const fs::path out = runs[0] / "grid.png";
+  const std::vector<PlotFrame> frames = write_tmp_grid_png(out, runs, 2, {1200, 900});
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_LT(frames[0].area.right(), frames[1].area.left);  // (a) left of (b)
+  EXPECT_EQ(frames[0].area.top, frames[1].area.top);
+  EXPECT_LT(frames[0].area.bottom(), frames[2].area.top);  // (c) below (a)
+  EXPECT_EQ(frames[2].area.left, frames[0].area.left);
+  for (const PlotFrame& f : frames) {
+    EXPECT_EQ(f.x.lo, frames[0].x.lo);
+    EXPECT_EQ(f.x.hi, frames[0].x.hi);
+    EXPECT_EQ(f.y.lo, frames[0].y.lo);
+    EXPECT_EQ(f.y.hi, frames[0].y.hi);
+  }
+  EXPECT_LE(frames[0].y.lo, -196.0);
+  EXPECT_GE(frames[0].y.hi, -80.0);
+  EXPECT_GE(frames[0].x.hi, 60.0);
+
+  // A directory without tool_thermal.csv is named.
+  fs::remove(runs[2] / "tool_thermal.csv");
+  try {
+    write_tmp_grid_png(out, runs);
+    ADD_FAILURE() << "a run without tool_thermal.csv was drawn";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(runs[2].string()), std::string::npos) << e.what();
+  }
+
+  // The command line.
+  const test::CliResult cli = test::cli("render --tmp-grid " + (runs[0] / "cli.png").string() +
+                                        " " + runs[0].string() + " " + runs[1].string());
+  EXPECT_EQ(cli.status, 0) << cli.output;
+  EXPECT_TRUE(fs::exists(runs[0] / "cli.png"));
 }
 
 }  // namespace

@@ -213,8 +213,16 @@ PlotFrame write_line_chart_png(const std::filesystem::path& path, const LineChar
 std::vector<PlotFrame> write_stacked_charts_png(const std::filesystem::path& path,
                                                 const std::vector<LineChart>& panels,
                                                 PngSize size) {
+  return write_chart_grid_png(path, panels, 1, size);
+}
+
+std::vector<PlotFrame> write_chart_grid_png(const std::filesystem::path& path,
+                                            const std::vector<LineChart>& panels,
+                                            std::size_t columns, PngSize size) {
   if (panels.empty())
     throw std::invalid_argument(fmt::format("{}: no chart to draw", path.string()));
+  if (columns == 0)
+    throw std::invalid_argument(fmt::format("{}: a grid of no columns", path.string()));
   for (const LineChart& chart : panels)
     check_series(chart);
   Canvas canvas(size.width, size.height);
@@ -228,12 +236,14 @@ std::vector<PlotFrame> write_stacked_charts_png(const std::filesystem::path& pat
     right = std::max(right, legend_width(canvas, style, chart));
   }
 
-  // Panels of equal height, top to bottom.
+  // Cells of equal size, row by row.
   std::vector<PlotFrame> frames;
-  const double cell_height = static_cast<double>(size.height) / static_cast<double>(panels.size());
+  const std::size_t rows = (panels.size() + columns - 1) / columns;
+  const double cell_width = static_cast<double>(size.width) / static_cast<double>(columns);
+  const double cell_height = static_cast<double>(size.height) / static_cast<double>(rows);
   for (std::size_t k = 0; k < panels.size(); ++k) {
-    const PixelRect cell{0.0, cell_height * static_cast<double>(k), static_cast<double>(size.width),
-                         cell_height};
+    const PixelRect cell{cell_width * static_cast<double>(k % columns),
+                         cell_height * static_cast<double>(k / columns), cell_width, cell_height};
     frames.push_back(draw_chart(canvas, style, panels[k], cell, left, right));
   }
   canvas.save_png(path);

@@ -58,4 +58,11 @@ std::vector<PlotFrame> write_stacked_charts_png(const std::filesystem::path& pat
                                                 const std::vector<LineChart>& panels,
                                                 PngSize size = {});
 
+// Writes `panels` in a grid of `columns` columns, row by row (the paper's
+// 2 x 2 figures of four cases), cells of equal size, the plot areas of a
+// column aligned; returns the frame of each panel.
+std::vector<PlotFrame> write_chart_grid_png(const std::filesystem::path& path,
+                                            const std::vector<LineChart>& panels,
+                                            std::size_t columns, PngSize size = {});
+
 }  // namespace cryodrill::plot

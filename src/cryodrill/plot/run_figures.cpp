@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <functional>
+#include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "cryodrill/plot/csv_columns.hpp"
 #include "cryodrill/plot/line_chart.hpp"
+#include "cryodrill/plot/nice_ticks.hpp"
 
 namespace cryodrill::plot {
 
@@ -172,6 +177,52 @@ std::string describe_run_figures(const std::vector<RunFigure>& figures) {
     }
   }
   return text;
+}
+
+std::vector<PlotFrame> write_tmp_grid_png(const fs::path& output,
+                                          const std::vector<fs::path>& run_dirs,
+                                          std::size_t columns, PngSize size) {
+  std::vector<LineChart> panels;
+  AxisRange x{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  AxisRange y = x;
+  const auto extend = [](AxisRange& range, const std::vector<double>& values) {
+    for (double v : values)
+      if (std::isfinite(v)) {
+        range.lo = std::min(range.lo, v);
+        range.hi = std::max(range.hi, v);
+      }
+  };
+  for (std::size_t k = 0; k < run_dirs.size(); ++k) {
+    const fs::path input = run_dirs[k] / "tool_thermal.csv";
+    if (!fs::exists(input))
+      throw std::runtime_error(
+          fmt::format("{}: no tool_thermal.csv (not a drilling run?)", run_dirs[k].string()));
+    const CsvColumns csv = read_csv_columns(input);
+    if (!csv.has("time_s"))
+      throw std::runtime_error(fmt::format("{} has no column time_s", input.string()));
+    LineChart chart;
+    const std::string name = (run_dirs[k] / "").parent_path().filename().string();
+    chart.title = k < 26 ? fmt::format("({}) {}", static_cast<char>('a' + k), name) : name;
+    chart.x_label = "time (s)";
+    chart.y_label = "temperature (°C)";
+    for (const std::string& column : csv.names())
+      if (column.starts_with("tmp_")) {
+        chart.series.push_back(series(csv, "time_s", column, tmp_legend(column)));
+        extend(x, csv.column("time_s"));
+        extend(y, csv.column(column));
+      }
+    if (chart.series.empty())
+      throw std::runtime_error(fmt::format("{} has no tmp_ columns", input.string()));
+    panels.push_back(std::move(chart));
+  }
+  // The same axes in every panel: the data of all of them, widened to nice ticks.
+  const NiceAxis common_x = nice_axis(x.lo, x.hi);
+  const NiceAxis common_y = nice_axis(y.lo, y.hi);
+  for (LineChart& chart : panels) {
+    chart.x_range = AxisRange{common_x.lo, common_x.hi};
+    chart.y_range = AxisRange{common_y.lo, common_y.hi};
+  }
+  return write_chart_grid_png(output, panels, columns, size);
 }
 
 }  // namespace cryodrill::plot

@@ -48,4 +48,14 @@ std::vector<RunFigure> render_run_figures(const std::filesystem::path& run_dir,
 // soil.csv"), for a log or the terminal.
 std::string describe_run_figures(const std::vector<RunFigure>& figures);
 
+// The TMP histories of several drilling runs (the paper's cases) side by side,
+// as its Fig. 7 (the four cases in air) and Fig. 9 (vacuum): one panel per
+// run directory, `columns` across, titled "(a) <directory name>", ..., all on
+// the same axes so that the panels compare at a glance. Throws
+// std::runtime_error naming the run directory whose tool_thermal.csv is
+// missing or has no time_s or tmp_ column.
+std::vector<PlotFrame> write_tmp_grid_png(const std::filesystem::path& output,
+                                          const std::vector<std::filesystem::path>& run_dirs,
+                                          std::size_t columns = 2, PngSize size = {1600, 1200});
+
 }  // namespace cryodrill::plot
