@@ -152,6 +152,8 @@ void expect_same_settings(const Scenario& a, const Scenario& b) {
     EXPECT_EQ(a.materials[i].shear_modulus_pa, b.materials[i].shear_modulus_pa);
     EXPECT_EQ(a.materials[i].poisson_ratio, b.materials[i].poisson_ratio);
     EXPECT_EQ(a.materials[i].conductivity_w_mk, b.materials[i].conductivity_w_mk);
+    EXPECT_EQ(a.materials[i].conduction_shear_modulus_pa,
+              b.materials[i].conduction_shear_modulus_pa);
     EXPECT_EQ(a.materials[i].heat_capacity_j_kgk, b.materials[i].heat_capacity_j_kgk);
     EXPECT_EQ(a.materials[i].heat_capacity_table_k, b.materials[i].heat_capacity_table_k);
   }
@@ -776,6 +778,20 @@ TEST(ScenarioResolved, ProgressPacingIsWrittenButNotHashed) {
   EXPECT_EQ(hashed, without);
   EXPECT_TRUE(contains(error_of(std::string(kMinimal), {"output.progress_every_wall_s=-1"}),
                        "output.progress_every_wall_s: must be >= 0"));
+}
+
+TEST(ScenarioResolved, TheConductionModulusIsWrittenOnlyWhereItIsGiven) {
+  // Absent, it is not written, so the hashes of scenarios without it are those of before.
+  EXPECT_FALSE(contains(resolved_toml(load(kMinimal)), "conduction_shear_modulus_pa"));
+  const Scenario softened = load(
+      kMinimal, {"material.0.shear_modulus_pa=4e6", "material.0.conduction_shear_modulus_pa=4e7"});
+  EXPECT_EQ(softened.materials[0].conduction_shear_modulus_pa, 4.0e7);
+  const std::string resolved = resolved_toml(softened);
+  EXPECT_TRUE(contains(resolved, "conduction_shear_modulus_pa = 4e+07\n")) << resolved;
+  expect_same_settings(softened, load(resolved));
+  EXPECT_TRUE(
+      contains(error_of(std::string(kMinimal), {"material.0.conduction_shear_modulus_pa=0"}),
+               "material[0].conduction_shear_modulus_pa: must be > 0"));
 }
 
 TEST(ScenarioResolved, RoundTripWritesDefaultsAndAbsoluteCsv) {

@@ -95,15 +95,24 @@ TEST(ContactConduction, SphereOnAFloorAtFixedTemperatureFollowsEquationTwo) {
               1e-9 * heat_capacity * 100.0);
 }
 
-TEST(ContactConduction, ColumnBetweenHotAndColdWallsCarriesTheSeriesHeatFlow) {
-  // n spheres in a row between two walls, no gravity, squeezed by placing
-  // the walls closer than 2 n r: every contact carries the same force F,
-  // found from the total length L = 2 n r - 2 d_w(F) - (n-1) d_pp(F), with
-  // d = (F/K)^(2/3). The steady heat flow is dT / (2/H_w + (n-1)/H_pp).
+// n spheres in a row between two walls, no gravity, squeezed by placing the
+// walls closer than 2 n r: every contact carries the same force F, found from
+// the total length L = 2 n r - 2 d_w(F) - (n-1) d_pp(F), with d = (F/K)^(2/3)
+// at the mechanical moduli. Each contact conducts H = 2 k* a(F) with a at the
+// moduli the particle conducts at (Material::as_conducting()), so the steady
+// heat flow is dT / (2/H_w + (n-1)/H_pp).
+struct SqueezedColumn {
+  double flow_cold_w = 0.0;  // measured at each end from its neighbour's temperature
+  double flow_hot_w = 0.0;
+  double expected_flow_w = 0.0;  // the closed form
+  double net_wall_heat_j = 0.0;  // over the measuring interval
+  double interval_s = 0.0;
+};
+
+SqueezedColumn run_squeezed_column(const Material& particle) {
   const int n = 5;
   const double r = 1.0e-3, squeeze = 2.0e-6;
   const double t_cold = 100.0, t_hot = 200.0;
-  const Material particle = test::soil(2.1, 0.05);
   const Material steel = test::steel();
   MaterialTable materials = test::soil_and_steel({0.5, 0.3, 0.0}, particle);
   ParticleStore p;
@@ -116,10 +125,8 @@ TEST(ContactConduction, ColumnBetweenHotAndColdWallsCarriesTheSeriesHeatFlow) {
   config.gravity_m_s2 = {};
   Simulation sim(std::move(materials), std::move(p), {test::floor_wall(1, t_cold), hot}, config);
 
-  const double e_pp = effective_youngs_modulus(particle, particle);
-  const double e_pw = effective_youngs_modulus(particle, steel);
-  const double k_pp = 4.0 / 3.0 * e_pp * std::sqrt(0.5 * r);
-  const double k_pw = 4.0 / 3.0 * e_pw * std::sqrt(r);
+  const double k_pp = 4.0 / 3.0 * effective_youngs_modulus(particle, particle) * std::sqrt(0.5 * r);
+  const double k_pw = 4.0 / 3.0 * effective_youngs_modulus(particle, steel) * std::sqrt(r);
   auto squeeze_of = [&](double f) {
     return 2.0 * std::pow(f / k_pw, 2.0 / 3.0) + (n - 1) * std::pow(f / k_pp, 2.0 / 3.0);
   };
@@ -129,11 +136,16 @@ TEST(ContactConduction, ColumnBetweenHotAndColdWallsCarriesTheSeriesHeatFlow) {
     (squeeze_of(mid) < squeeze ? f_lo : f_hi) = mid;
   }
   const double force = 0.5 * (f_lo + f_hi);
-  const double h_pp = 2.0 * particle.conductivity_w_mk * contact_radius(force, 0.5 * r, e_pp);
-  const double h_pw = 2.0 * harmonic_mean(particle.conductivity_w_mk, steel.conductivity_w_mk) *
-                      contact_radius(force, r, e_pw);
-  const double expected_flow = (t_hot - t_cold) / (2.0 / h_pw + (n - 1) / h_pp);
+  const Material conducting = particle.as_conducting();
+  const double a_pp =
+      contact_radius(force, 0.5 * r, effective_youngs_modulus(conducting, conducting));
+  const double a_pw = contact_radius(force, r, effective_youngs_modulus(conducting, steel));
+  const double h_pp = 2.0 * particle.conductivity_w_mk * a_pp;
+  const double h_pw =
+      2.0 * harmonic_mean(particle.conductivity_w_mk, steel.conductivity_w_mk) * a_pw;
 
+  SqueezedColumn column;
+  column.expected_flow_w = (t_hot - t_cold) / (2.0 / h_pw + (n - 1) / h_pp);
   // Run to steady state (many times the slowest time constant n^2 C/H), then
   // read the flow from the wall heat account over a further interval.
   sim.run_until(0.2);
@@ -142,13 +154,34 @@ TEST(ContactConduction, ColumnBetweenHotAndColdWallsCarriesTheSeriesHeatFlow) {
   // Steady: the net wall heat is ~0 (in at the hot wall, out at the cold one),
   // so measure each end's flow from its neighbour's temperature instead.
   const ParticleStore& q = sim.particles();
-  const double flow_cold = h_pw * (q.temperature[0] - t_cold);
-  const double flow_hot = h_pw * (t_hot - q.temperature[n - 1]);
+  column.flow_cold_w = h_pw * (q.temperature[0] - t_cold);
+  column.flow_hot_w = h_pw * (t_hot - q.temperature[n - 1]);
+  column.net_wall_heat_j = sim.wall_heat_j() - heat0;
+  column.interval_s = sim.time() - t0;
+  return column;
+}
+
+TEST(ContactConduction, ColumnBetweenHotAndColdWallsCarriesTheSeriesHeatFlow) {
+  const SqueezedColumn column = run_squeezed_column(test::soil(2.1, 0.05));
   // 1 %: contacts are resolved exactly; the remaining error is the mechanical
   // equilibrium (damped to rest) and the approach to the steady state.
-  EXPECT_TRUE(test::near_relative(flow_cold, expected_flow, 0.01));
-  EXPECT_TRUE(test::near_relative(flow_hot, expected_flow, 0.01));
-  EXPECT_NEAR(sim.wall_heat_j() - heat0, 0.0, 1e-3 * expected_flow * (sim.time() - t0));
+  EXPECT_TRUE(test::near_relative(column.flow_cold_w, column.expected_flow_w, 0.01));
+  EXPECT_TRUE(test::near_relative(column.flow_hot_w, column.expected_flow_w, 0.01));
+  EXPECT_NEAR(column.net_wall_heat_j, 0.0, 1e-3 * column.expected_flow_w * column.interval_s);
+}
+
+TEST(ContactConduction, ASoftenedParticleConductsAtTheRadiiOfItsConductionModulus) {
+  // The particle softened tenfold for a longer step, conducting as at the
+  // paper's G = 4e7 Pa: the force is the soft column's, the radii are those
+  // of the stiff one under that force (a 10^(1/3) = 2.15 times smaller radius
+  // than the soft contact's own, on the pairs and at the steel walls alike).
+  Material particle = test::soil(2.1, 0.05);
+  particle.shear_modulus_pa = 4.0e6;
+  particle.conduction_shear_modulus_pa = 4.0e7;
+  const SqueezedColumn column = run_squeezed_column(particle);
+  // 1 %, as above; without the correction the flow is about twice this.
+  EXPECT_TRUE(test::near_relative(column.flow_cold_w, column.expected_flow_w, 0.01));
+  EXPECT_TRUE(test::near_relative(column.flow_hot_w, column.expected_flow_w, 0.01));
 }
 
 }  // namespace

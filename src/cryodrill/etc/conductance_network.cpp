@@ -77,7 +77,7 @@ ConductanceNetwork conductance_network(const Simulation& sim, const std::vector<
     const double a = contact_radius(pair, (1.0 / distance) * delta, radius_sum - distance,
                                     p.radius[i] * p.radius[j] / radius_sum,
                                     p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]));
-    network.contacts.push_back({i, j, contact_conductance(pair.conductivity_w_mk, a)});
+    network.contacts.push_back({i, j, contact_conductance(pair.conduction_w_mk(), a)});
   });
 
   // Particle-wall contacts with the walls asked for (eq. 2: the particle radius for R*).
@@ -90,7 +90,7 @@ ConductanceNetwork conductance_network(const Simulation& sim, const std::vector<
       const PairConstants& pair = materials.pair(p.material[i], wall.material);
       const double a = contact_radius(pair, t.normal, t.overlap, p.radius[i], p.mass[i]);
       network.wall_contacts.push_back(
-          {static_cast<std::uint32_t>(i), w, contact_conductance(pair.conductivity_w_mk, a)});
+          {static_cast<std::uint32_t>(i), w, contact_conductance(pair.conduction_w_mk(), a)});
     }
   return network;
 }

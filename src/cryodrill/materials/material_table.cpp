@@ -20,6 +20,13 @@ double HeatCapacity::at(double temperature_k) const {
   return lower->second + w * (upper->second - lower->second);
 }
 
+Material Material::as_conducting() const {
+  Material m = *this;
+  if (conduction_shear_modulus_pa > 0.0)
+    m.shear_modulus_pa = conduction_shear_modulus_pa;
+  return m;
+}
+
 double effective_youngs_modulus(const Material& a, const Material& b) {
   double ea = a.youngs_modulus_pa(), eb = b.youngs_modulus_pa();
   return 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / ea +
@@ -68,6 +75,9 @@ void MaterialTable::set_pair(int a, int b, const PairProperties& properties) {
   c.damping_beta = damping_beta_from_restitution(properties.restitution);
   c.rolling_friction = properties.rolling_friction;
   c.conductivity_w_mk = harmonic_mean(ma.conductivity_w_mk, mb.conductivity_w_mk);
+  // a = (3 F R* / (4 E*))^(1/3): the radius at E*_c over the one at E*, for one force.
+  c.heat_radius_scale = std::cbrt(c.effective_youngs_pa /
+                                  effective_youngs_modulus(ma.as_conducting(), mb.as_conducting()));
   c.declared = true;
   pairs_[a * size() + b] = c;
   pairs_[b * size() + a] = c;

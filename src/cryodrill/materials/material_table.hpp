@@ -24,9 +24,18 @@ struct Material {
   double shear_modulus_pa = 4.0e7;
   double poisson_ratio = 0.25;
   double conductivity_w_mk = 2.1;
+  // The shear modulus at which contacts conduct, when it is not
+  // shear_modulus_pa (0): a contact's conductance takes the radius a Hertz
+  // contact under the same force has at this modulus. A material softened for
+  // a longer step (the step grows as G^-1/2, a as G^-1/3) thereby keeps the
+  // conductances, and so the bed's ETC, of the stiffer one (LIGGGHTS' "area
+  // correction"; docs/model.md).
+  double conduction_shear_modulus_pa = 0.0;
   HeatCapacity heat_capacity;
 
   double youngs_modulus_pa() const { return 2.0 * shear_modulus_pa * (1.0 + poisson_ratio); }
+  // The material as it conducts: conduction_shear_modulus_pa in place of shear_modulus_pa.
+  Material as_conducting() const;
 };
 
 // Declared contact behaviour of one pair of materials.
@@ -45,7 +54,12 @@ struct PairConstants {
   double damping_beta = 0.0;          // ln e / sqrt(ln^2 e + pi^2), <= 0
   double rolling_friction = 0.0;      // dimensionless mu_r of the constant-torque model
   double conductivity_w_mk = 0.0;     // harmonic mean 2 k_i k_j / (k_i + k_j)
+  double heat_radius_scale = 1.0;     // (E*/E*_c)^(1/3), E*_c of Material::as_conducting()
   bool declared = false;              // an [[interaction]] exists for this pair
+
+  // What multiplies 2 a (a the mechanical contact radius) in a contact's
+  // conductance H: the harmonic mean k, times the radius correction.
+  double conduction_w_mk() const { return conductivity_w_mk * heat_radius_scale; }
 };
 
 class MaterialTable {

@@ -49,6 +49,7 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
   // shape it, so the paper's cases that differ only in them share a sample.
   for (MaterialSettings& material : shaping.materials) {
     material.conductivity_w_mk = MaterialSettings{}.conductivity_w_mk;
+    material.conduction_shear_modulus_pa = MaterialSettings{}.conduction_shear_modulus_pa;
     material.heat_capacity_j_kgk = MaterialSettings{}.heat_capacity_j_kgk;
     material.heat_capacity_table_k.clear();
   }

@@ -18,6 +18,7 @@ MaterialTable build_material_table(const Scenario& scenario) {
     m.shear_modulus_pa = s.shear_modulus_pa;
     m.poisson_ratio = s.poisson_ratio;
     m.conductivity_w_mk = s.conductivity_w_mk;
+    m.conduction_shear_modulus_pa = s.conduction_shear_modulus_pa;
     // Time scaling: every heat capacity divided by S (DESIGN.md 1.6).
     const double scale = scenario.simulation.time_scale;
     m.heat_capacity.constant_j_kgk = s.heat_capacity_j_kgk / scale;

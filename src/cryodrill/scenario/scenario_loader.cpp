@@ -556,9 +556,10 @@ std::vector<std::pair<double, double>> read_heat_capacity_table(const Origins& o
 
 MaterialSettings read_material(const Origins& origins, const toml::table& table,
                                const std::string& path) {
-  const TableReader reader(origins, table, path,
-                           {"name", "density_kg_m3", "shear_modulus_pa", "poisson_ratio",
-                            "conductivity_w_mk", "heat_capacity_j_kgk", "heat_capacity_table"});
+  const TableReader reader(
+      origins, table, path,
+      {"name", "density_kg_m3", "shear_modulus_pa", "poisson_ratio", "conductivity_w_mk",
+       "conduction_shear_modulus_pa", "heat_capacity_j_kgk", "heat_capacity_table"});
   MaterialSettings material;
   material.name = reader.required_string("name");
   check_material_name(reader, "name", material.name);
@@ -569,6 +570,8 @@ MaterialSettings read_material(const Origins& origins, const toml::table& table,
       reader.number("poisson_ratio", material.poisson_ratio, {-1.0, false, 0.5, false});
   material.conductivity_w_mk =
       reader.number("conductivity_w_mk", material.conductivity_w_mk, kNonNegative);
+  material.conduction_shear_modulus_pa =
+      reader.number("conduction_shear_modulus_pa", material.conduction_shear_modulus_pa, kPositive);
 
   // Either a constant heat capacity or a table c(T), not both.
   if (const toml::node* heat_table = reader.find("heat_capacity_table")) {
@@ -2075,6 +2078,9 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
     line("shear_modulus_pa", format_number(material.shear_modulus_pa));
     line("poisson_ratio", format_number(material.poisson_ratio));
     line("conductivity_w_mk", format_number(material.conductivity_w_mk));
+    // Written only when set, so that the hashes of the scenarios without it stay.
+    if (material.conduction_shear_modulus_pa > 0.0)
+      line("conduction_shear_modulus_pa", format_number(material.conduction_shear_modulus_pa));
     if (material.heat_capacity_table_k.empty()) {
       line("heat_capacity_j_kgk", format_number(material.heat_capacity_j_kgk));
     } else {

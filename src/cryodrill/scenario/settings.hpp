@@ -56,6 +56,7 @@ struct MaterialSettings {
   double shear_modulus_pa = 4.0e7;
   double poisson_ratio = 0.25;
   double conductivity_w_mk = 2.1;
+  double conduction_shear_modulus_pa = 0.0;  // 0: shear_modulus_pa (Material's comment)
   double heat_capacity_j_kgk = 200.0;
   // heat_capacity_table = [[T_c, c_j_kgk], ...] in the file; stored here in K.
   std::vector<std::pair<double, double>> heat_capacity_table_k;

@@ -643,7 +643,7 @@ void Simulation::compute_contacts() {
     batch.move_second[k] = move_j;
     batch.arm_first[k] = arm_i;
     batch.arm_second[k] = arm_j;
-    batch.conductivity[k] = pair_constants.conductivity_w_mk;
+    batch.conductivity[k] = pair_constants.conduction_w_mk();
     if (batch.contacts.full())
       apply_pair_batch(batch);
   };
@@ -685,7 +685,7 @@ void Simulation::compute_contacts() {
         wall_tangential_[slot] = r.tangential_displacement;
         wall_conductance_[slot] =
             wall.temperature
-                ? contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius)
+                ? contact_conductance(pair_constants.conduction_w_mk(), r.contact_radius)
                 : 0.0;
         p.force[i] += r.force;
         p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
@@ -874,7 +874,7 @@ void Simulation::add_tool_contacts(std::size_t i, const ToolFrame& frame, ToolSc
       tool_tangential_[slot] = r.tangential_displacement;
       tool_normal_[slot] = contact.normal;
       tool_conductance_[slot] =
-          contact_conductance(pair_constants.conductivity_w_mk, r.contact_radius);
+          contact_conductance(pair_constants.conduction_w_mk(), r.contact_radius);
       tool_element_[slot] = static_cast<std::int32_t>(tool.element_at(contact.point.z));
     }
   }
