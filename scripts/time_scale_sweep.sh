@@ -8,7 +8,8 @@
 # Runs `cryodrill run ARGS --set simulation.time_scale=S -o OUT_DIR/S<S>` for
 # each S (a run whose summary.json is already there is kept), then prints per
 # run its wall time and, against the reference, the largest difference of
-# each TMP and of the sample's mean temperature over the run, in °C.
+# each TMP and of the sample's temperatures over the run, in °C
+# (scripts/compare_runs.sh).
 # CRYODRILL names the binary (default: build/cryodrill).
 set -euo pipefail
 
@@ -21,7 +22,6 @@ read -r -a scales <<<"$2"
 shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 cryodrill=${CRYODRILL:-$here/../build/cryodrill}
-compare=$here/compare_histories.awk
 mkdir -p "$out"
 
 for s in "${scales[@]}"; do
@@ -30,14 +30,6 @@ for s in "${scales[@]}"; do
   "$cryodrill" run "$@" --set "simulation.time_scale=$s" -o "$dir" >"$out/S$s.log" 2>&1
 done
 
-# The TMP columns of the reference, from its header.
-ref=$out/S${scales[0]}
-tmps=$(head -1 "$ref/tool_thermal.csv" | tr ',' '\n' | grep '^tmp_' | paste -sd, -)
-wall() { grep -o '"wall_time_s": *[0-9.e+-]*' "$1/summary.json" | head -1 | sed 's/.*: *//'; }
-printf 'reference S=%s: %s, wall %.0f s\n' "${scales[0]}" "$ref" "$(wall "$ref")"
-for s in "${scales[@]:1}"; do
-  dir=$out/S$s
-  printf '\nS=%s: wall %.0f s\n' "$s" "$(wall "$dir")"
-  awk -v columns="$tmps" -f "$compare" "$ref/tool_thermal.csv" "$dir/tool_thermal.csv"
-  awk -v columns=sample_mean_c,sample_max_c,soil_max_c -f "$compare" "$ref/soil.csv" "$dir/soil.csv"
-done
+runs=()
+for s in "${scales[@]}"; do runs+=("$out/S$s"); done
+"$here/compare_runs.sh" "${runs[@]}"
