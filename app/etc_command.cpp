@@ -5,9 +5,11 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "cryodrill/etc/virtual_etc.hpp"
+#include "cryodrill/sample/bed_geometry.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 
 namespace cryodrill::cli {
@@ -22,6 +24,7 @@ struct EtcArguments {
   double source_radius_m = 0.0;
   double z_min_m = -std::numeric_limits<double>::infinity();
   double z_max_m = std::numeric_limits<double>::infinity();
+  double below_surface_m = 0.0;  // > 0: the band from this far below the surface to the surface
   double lateral_radius_m = 0.0;
   int slabs = 5;
   int threads = 0;
@@ -42,6 +45,17 @@ void etc_command(const EtcArguments& args) {
   options.hotwire.z_max_m = args.z_max_m;
   options.hotwire.lateral_radius_m = args.lateral_radius_m;
   const Simulation sim = etc_simulation(scenario);
+  if (args.below_surface_m > 0.0) {
+    if (!scenario.sample)
+      throw std::runtime_error("--below-surface needs a scenario with a [sample]");
+    const ParticleStore& p = sim.particles();
+    const double surface =
+        surface_height(p.position, p.radius, scenario.sample->container_radius_m);
+    options.hotwire.z_min_m = surface - args.below_surface_m;
+    options.hotwire.z_max_m = surface;
+    std::cout << fmt::format("the band: {:.2f} to {:.2f} mm (the surface)\n",
+                             1e3 * options.hotwire.z_min_m, 1e3 * surface);
+  }
   const EtcResult result = measure_etc(sim, options);
   std::cout << args.scenario << ":\n" << etc_summary(result);
   if (!args.json.empty()) {
@@ -75,12 +89,21 @@ void add_etc_command(CLI::App& app) {
                   "m (default: one mean diameter)")
       ->check(kFiniteNumber)
       ->check(CLI::PositiveNumber);
-  etc->add_option("--z-min", args->z_min_m,
-                  "hotwire: measure the band of particles with centres above this height, m "
-                  "(with --z-max; its contacts with the rest are cut)")
-      ->check(kFiniteNumber);
-  etc->add_option("--z-max", args->z_max_m, "hotwire: ... and below this height, m")
-      ->check(kFiniteNumber);
+  CLI::Option* z_min =
+      etc->add_option("--z-min", args->z_min_m,
+                      "hotwire: measure the band of particles with centres above this height, m "
+                      "(with --z-max; its contacts with the rest are cut)")
+          ->check(kFiniteNumber);
+  CLI::Option* z_max =
+      etc->add_option("--z-max", args->z_max_m, "hotwire: ... and below this height, m")
+          ->check(kFiniteNumber);
+  etc->add_option("--below-surface", args->below_surface_m,
+                  "hotwire: measure the band from this far below the sample's surface (where its "
+                  "solid fraction falls to half) to the surface, m; instead of --z-min/--z-max")
+      ->check(kFiniteNumber)
+      ->check(CLI::PositiveNumber)
+      ->excludes(z_min)
+      ->excludes(z_max);
   etc->add_option("--lateral-radius", args->lateral_radius_m,
                   "hotwire: the radius the window ends within, and whose particles give the heat "
                   "capacity, m (default: the bed's; the core of a zoned sample: its radius)")

@@ -2,9 +2,9 @@
 # Re-measures the ETC of every paper case (scenarios/paper/*.toml) where the
 # drill works, and fails if one is more than 5 % off its target (the paper's
 # measured ETC, docs/etc.md "The paper cases, calibrated"). Not a CI test: the
-# first run prepares the 56,000-particle sample (20 to 45 minutes, then
-# cached; the cache keys on the ice content, so the 0, 3, 4 and 5 wt% cases
-# each prepare their own), and each case's hot wire takes a few minutes.
+# first run prepares the 56,000-particle sample (about 10 to 45 minutes, then
+# cached; the seven cases share it), and each case's hot wire takes a few
+# minutes.
 #
 #   scripts/etc_paper_cases.sh [OUT_DIR [CASE...]]   (default /tmp/cryodrill-etc, all cases)
 #
@@ -27,10 +27,9 @@ declare -A target=(
   [air_0wt]=0.209 [air_3wt]=0.554 [air_4wt]=0.677 [air_5wt]=0.861
   [vacuum_3wt]=0.408 [vacuum_4wt]=0.509 [vacuum_5wt]=0.591
 )
-# The prepared sample's top (its sample_report.json, surface_height_mm;
-# docs/etc.md), m; the band is the drilled 100 mm below it.
-top_m=0.1316
-band=(--z-min "$(awk -v t=$top_m 'BEGIN { print t - 0.100 }')" --z-max "$top_m" --lateral-radius 0.010)
+# The drilled 100 mm below the prepared sample's surface (where its solid
+# fraction falls to half: docs/sample.md), in the core.
+band=(--below-surface 0.100 --lateral-radius 0.010)
 
 failed=0
 for case in "${cases[@]}"; do

@@ -1,6 +1,7 @@
 // `cryodrill etc` end to end: a simple cubic lattice from a particle CSV
 // between two plates and four side walls, measured by both methods, with the
-// JSON keys the issue names; and the error for a scenario without plates.
+// JSON keys the issue names; and the errors for a scenario without plates or
+// without the sample that --below-surface measures from.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -120,6 +121,18 @@ TEST(EtcCli, NoPlatesIsAClearError) {
       << r.output;
   const auto bad_method = cli("etc " + (dir / "lattice.toml").string() + " --method laser");
   EXPECT_NE(bad_method.status, 0);
+  // A band below the surface needs a prepared sample's surface, and is not
+  // given together with heights.
+  const auto no_sample =
+      cli("etc " + (dir / "lattice.toml").string() + " --method hotwire --below-surface 0.01");
+  EXPECT_NE(no_sample.status, 0);
+  EXPECT_NE(no_sample.output.find("--below-surface needs a scenario with a [sample]"),
+            std::string::npos)
+      << no_sample.output;
+  const auto both = cli("etc " + (dir / "lattice.toml").string() +
+                        " --method hotwire --below-surface 0.01 --z-max 0.02");
+  EXPECT_NE(both.status, 0);
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
 }
 
 }  // namespace
