@@ -1041,7 +1041,7 @@ TEST(ScenarioSample, FromNeedsAnExistingFileAndNothingElse) {
                        "sample.from: file not found: " + (dir / "missing.ckpt").string()));
   write_file(dir / "bed.ckpt", "x");
   EXPECT_TRUE(contains(error_of(head + "[sample]\nfrom = \"bed.ckpt\"\nheight_m = 0.1\n", {}, dir),
-                       "sample.height_m: unknown key (allowed with from: from)"));
+                       "sample.height_m: unknown key (allowed with from: from, zone_ice_wt_pct)"));
   const Scenario scenario =
       load_scenario_string(head + "[sample]\nfrom = \"bed.ckpt\"\n", "test.toml", dir);
   EXPECT_EQ(scenario.sample->from, dir / "bed.ckpt");

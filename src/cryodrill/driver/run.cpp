@@ -215,7 +215,6 @@ LoopState loop_from_json(const json& j) {
 // Fresh runs only: what an earlier run left in the directory would say where
 // another run stood (cryodrill status) or resume it over the new files.
 void start_directory(const Scenario& scenario, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir / "snapshots");
   for (const char* stale : {"summary.json", "status.json", "checkpoint.ckpt"})
     std::filesystem::remove(dir / stale);
   std::ofstream(dir / "progress.txt", std::ios::trunc);
@@ -307,6 +306,8 @@ RunSession::RunSession(const Scenario& scenario, const RunOptions& options,
       series_(options.output_dir / "particles.pvd"),
       rows_(scenario.output.timeseries_every_s),
       snapshots_(scenario.output.snapshot_every_s) {
+  // Resumed too: a snapshots/ removed while the run was stopped is made again.
+  std::filesystem::create_directories(dir_ / "snapshots");
   if (!resumed_)
     start_directory(scenario_, dir_);
   const json saved = resumed_ ? json::parse(resumed_state) : json();
