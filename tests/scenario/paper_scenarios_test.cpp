@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <string>
 
 #include "cryodrill/scenario/scenario_loader.hpp"
@@ -37,17 +36,8 @@ constexpr PaperCase kCases[] = {
 
 // The ETC per unit particle k of the prepared paper sample, in the core over
 // the drilled 100 mm (docs/etc.md, "The paper cases, calibrated"), W/mK per
-// W/mK: the sample prepared at the cases' G = 4e6 Pa, conducting at 4e7
-// (0.6531 W/mK at k = 34.8, docs/speed.md), and the one prepared at the
-// paper's 4e7. scripts/etc_paper_cases.sh measures it again on the sample.
-constexpr double kCoreEtcPerK = 0.6531 / 34.8;
-constexpr double kCoreEtcPerKAtThePapersG = 0.01591;
-
-// The number that follows `key` in `text` (NaN if absent).
-double number_after(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find(key);
-  return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size()));
-}
+// W/mK. scripts/etc_paper_cases.sh measures it again on the sample.
+constexpr double kCoreEtcPerK = 0.01591;
 
 TEST(PaperScenarios, LoadWithThePapersValues) {
   for (const PaperCase& c : kCases) {
@@ -61,19 +51,9 @@ TEST(PaperScenarios, LoadWithThePapersValues) {
     // Calibrated: target / (ETC per k), rounded to three figures (0.5 %).
     EXPECT_NEAR(s.materials[0].conductivity_w_mk, c.target_etc_w_mk / kCoreEtcPerK,
                 0.005 * c.target_etc_w_mk / kCoreEtcPerK);
-    const std::string text = test::read_text(path);
-    EXPECT_NE(text.find(fmt::format("--set material.0.conductivity_w_mk={:.1f}",
-                                    c.papers_conductivity_w_mk)),
+    EXPECT_NE(test::read_text(path).find(fmt::format("--set material.0.conductivity_w_mk={:.1f}",
+                                                     c.papers_conductivity_w_mk)),
               std::string::npos);
-    // Softened, conducting at the paper's G, which is two --set away with the
-    // k calibrated at it.
-    EXPECT_EQ(s.materials[0].shear_modulus_pa, 4.0e6);
-    EXPECT_EQ(s.materials[0].conduction_shear_modulus_pa, 4.0e7);
-    EXPECT_NEAR(number_after(text,
-                             "--set material.0.shear_modulus_pa=4e7 "
-                             "--set material.0.conductivity_w_mk="),
-                c.target_etc_w_mk / kCoreEtcPerKAtThePapersG,
-                0.005 * c.target_etc_w_mk / kCoreEtcPerKAtThePapersG);
     EXPECT_EQ(s.materials[0].heat_capacity_j_kgk, c.heat_capacity_j_kgk);
     const DrillingSettings& d = s.tool->drive;
     EXPECT_DOUBLE_EQ(d.feed_m_s, c.feed_mm_min * 1e-3 / 60.0);
