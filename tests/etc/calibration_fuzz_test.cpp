@@ -31,6 +31,7 @@
 #include "cryodrill/etc/calibration.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
+#include "support/corpus.hpp"
 
 namespace cryodrill {
 namespace {
@@ -265,18 +266,11 @@ TEST(CalibrationFuzz, MaterialOrZoneNotInTheScenarioIsRefusedAtLoad) {
 TEST(CalibrationFuzz, EveryCaseLoadsOrIsRefusedWithItsFileLineAndKey) {
   const fs::path dir = test::scratch_dir("calibration_fuzz");
   const std::vector<Mutation> cases = mutations_of(corpus_document());
-  std::size_t loaded = 0, defects = 0;
-  for (const Mutation& m : cases) {
-    const std::string problem = outcome(m, dir / "calibration.toml", loaded);
-    if (!problem.empty()) {
-      ++defects;
-      ADD_FAILURE() << m.what << ": " << problem;
-    }
-  }
-  EXPECT_GT(cases.size(), 300u);
-  EXPECT_GT(loaded, 0u);
-  std::cout << fmt::format("{} cases: {} loaded, {} refused, {} defects\n", cases.size(), loaded,
-                           cases.size() - loaded - defects, defects);
+  const test::CorpusCounts counts = test::run_corpus(cases, [&](const Mutation& m, std::size_t& n) {
+    return outcome(m, dir / "calibration.toml", n);
+  });
+  EXPECT_GT(counts.cases, 300u);
+  EXPECT_GT(counts.loaded, 0u);
 }
 
 }  // namespace

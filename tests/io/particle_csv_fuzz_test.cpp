@@ -25,6 +25,7 @@
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
+#include "support/corpus.hpp"
 #include "support/csv_mutations.hpp"
 
 namespace cryodrill {
@@ -185,18 +186,10 @@ TEST(ParticleCsvFuzz, EveryCaseLoadsOrIsRefusedWithItsFileLineAndColumn) {
   std::vector<CsvCase> cases = test::csv_mutations(kHeader, kRows);
   for (CsvCase& c : particle_cases())
     cases.push_back(std::move(c));
-  std::size_t loaded = 0, defects = 0;
-  for (const CsvCase& c : cases) {
-    const std::string problem = outcome(c, dir, loaded);
-    if (!problem.empty()) {
-      ++defects;
-      ADD_FAILURE() << c.what << ": " << problem;
-    }
-  }
-  EXPECT_GT(cases.size(), 1000u);
-  EXPECT_GT(loaded, 0u);
-  std::cout << fmt::format("{} cases: {} loaded, {} refused, {} defects\n", cases.size(), loaded,
-                           cases.size() - loaded - defects, defects);
+  const test::CorpusCounts counts =
+      test::run_corpus(cases, [&](const CsvCase& c, std::size_t& n) { return outcome(c, dir, n); });
+  EXPECT_GT(counts.cases, 1000u);
+  EXPECT_GT(counts.loaded, 0u);
 }
 
 }  // namespace

@@ -35,6 +35,7 @@
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
+#include "support/corpus.hpp"
 
 namespace cryodrill {
 namespace {
@@ -325,18 +326,10 @@ TEST(StlFuzz, OpenOrEmptyMeshIsRefusedNamingTheFile) {
 TEST(StlFuzz, EveryCaseLoadsAsAClosedToolOrIsRefusedWithItsFileAndLine) {
   const fs::path dir = test::scratch_dir("stl_fuzz");
   const std::vector<StlCase> cases = stl_cases();
-  std::size_t loaded = 0, defects = 0;
-  for (const StlCase& c : cases) {
-    const std::string problem = outcome(c, dir, loaded);
-    if (!problem.empty()) {
-      ++defects;
-      ADD_FAILURE() << c.what << ": " << problem;
-    }
-  }
-  EXPECT_GT(cases.size(), 1000u);
-  EXPECT_GT(loaded, 0u);
-  std::cout << fmt::format("{} cases: {} loaded, {} refused, {} defects\n", cases.size(), loaded,
-                           cases.size() - loaded - defects, defects);
+  const test::CorpusCounts counts =
+      test::run_corpus(cases, [&](const StlCase& c, std::size_t& n) { return outcome(c, dir, n); });
+  EXPECT_GT(counts.cases, 1000u);
+  EXPECT_GT(counts.loaded, 0u);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/plot/compare.hpp"
 #include "support/cli.hpp"
+#include "support/corpus.hpp"
 #include "support/csv_mutations.hpp"
 
 namespace cryodrill::plot {
@@ -90,18 +91,10 @@ TEST(CompareFuzz, EveryMeasuredFileComparesOrIsRefusedWithItsFileLineAndColumn) 
   std::vector<CsvCase> cases = test::csv_mutations(kHeader, kRows);
   cases.push_back({"times going back", "time_s,tmp_e2_c\n15,-128\n5,-171\n0,-194\n", ""});
   cases.push_back({"every time outside the run", "time_s,tmp_e2_c\n100,-1\n200,-2\n", ""});
-  std::size_t loaded = 0, defects = 0;
-  for (const CsvCase& c : cases) {
-    const std::string problem = outcome(c, dir, loaded);
-    if (!problem.empty()) {
-      ++defects;
-      ADD_FAILURE() << c.what << ": " << problem;
-    }
-  }
-  EXPECT_GT(cases.size(), 300u);
-  EXPECT_GT(loaded, 0u);
-  std::cout << fmt::format("{} cases: {} compared, {} refused, {} defects\n", cases.size(), loaded,
-                           cases.size() - loaded - defects, defects);
+  const test::CorpusCounts counts = test::run_corpus(
+      cases, [&](const CsvCase& c, std::size_t& n) { return outcome(c, dir, n); }, "compared");
+  EXPECT_GT(counts.cases, 300u);
+  EXPECT_GT(counts.loaded, 0u);
 }
 
 }  // namespace

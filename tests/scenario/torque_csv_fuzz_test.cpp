@@ -20,6 +20,7 @@
 #include "cryodrill/scenario/drilling_settings.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "support/cli.hpp"
+#include "support/corpus.hpp"
 #include "support/csv_mutations.hpp"
 
 namespace cryodrill {
@@ -97,18 +98,10 @@ TEST(TorqueCsvFuzz, EveryCaseLoadsOrIsRefusedWithItsFileLineAndColumn) {
   cases.push_back({"one row", "time_s,torque_nm\n0,0.3\n", ""});
   cases.push_back({"columns swapped", "torque_nm,time_s\n0.3,0\n0.35,1.5\n", ""});
   cases.push_back({"an extra column", "time_s,torque_nm,note\n0,0.3,1\n1.5,0.35,2\n", ""});
-  std::size_t loaded = 0, defects = 0;
-  for (const CsvCase& c : cases) {
-    const std::string problem = outcome(c, dir, loaded);
-    if (!problem.empty()) {
-      ++defects;
-      ADD_FAILURE() << c.what << ": " << problem;
-    }
-  }
-  EXPECT_GT(cases.size(), 150u);
-  EXPECT_GT(loaded, 0u);
-  std::cout << fmt::format("{} cases: {} loaded, {} refused, {} defects\n", cases.size(), loaded,
-                           cases.size() - loaded - defects, defects);
+  const test::CorpusCounts counts =
+      test::run_corpus(cases, [&](const CsvCase& c, std::size_t& n) { return outcome(c, dir, n); });
+  EXPECT_GT(counts.cases, 150u);
+  EXPECT_GT(counts.loaded, 0u);
 }
 
 }  // namespace
