@@ -47,17 +47,24 @@ std::string tmp_legend(std::string name) {
   return name;
 }
 
-void tmp_temperatures(const fs::path& input, const fs::path& output,
-                      const RunFigureOptions& options) {
-  const CsvColumns csv = read_csv_columns(input);
-  require(csv, "time_s");
+// Every tmp_ column of tool_thermal.csv (which has time_s) against time_s;
+// no series when there is no tmp_ column.
+LineChart tmp_chart(const CsvColumns& csv, std::string title) {
   LineChart chart;
-  chart.title = "Tool temperature at the measurement points";
+  chart.title = std::move(title);
   chart.x_label = "time (s)";
   chart.y_label = "temperature (°C)";
   for (const std::string& name : csv.names())
     if (name.starts_with("tmp_"))
       chart.series.push_back(series(csv, "time_s", name, tmp_legend(name)));
+  return chart;
+}
+
+void tmp_temperatures(const fs::path& input, const fs::path& output,
+                      const RunFigureOptions& options) {
+  const CsvColumns csv = read_csv_columns(input);
+  require(csv, "time_s");
+  const LineChart chart = tmp_chart(csv, "Tool temperature at the measurement points");
   if (chart.series.empty())
     throw Skip{"tool_thermal.csv has no tmp_ columns"};
   write_line_chart_png(output, chart, options.chart_size);
@@ -183,6 +190,21 @@ std::vector<PlotFrame> write_tmp_grid_png(const fs::path& output,
                                           const std::vector<fs::path>& run_dirs,
                                           std::size_t columns, PngSize size) {
   std::vector<LineChart> panels;
+  for (std::size_t k = 0; k < run_dirs.size(); ++k) {
+    const fs::path input = run_dirs[k] / "tool_thermal.csv";
+    if (!fs::exists(input))
+      throw std::runtime_error(
+          fmt::format("{}: no tool_thermal.csv (not a drilling run?)", run_dirs[k].string()));
+    const CsvColumns csv = read_csv_columns(input);
+    if (!csv.has("time_s"))
+      throw std::runtime_error(fmt::format("{} has no column time_s", input.string()));
+    const std::string name = (run_dirs[k] / "").parent_path().filename().string();
+    panels.push_back(
+        tmp_chart(csv, k < 26 ? fmt::format("({}) {}", static_cast<char>('a' + k), name) : name));
+    if (panels.back().series.empty())
+      throw std::runtime_error(fmt::format("{} has no tmp_ columns", input.string()));
+  }
+  // The data of all panels.
   AxisRange x{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
   AxisRange y = x;
   const auto extend = [](AxisRange& range, const std::vector<double>& values) {
@@ -192,30 +214,12 @@ std::vector<PlotFrame> write_tmp_grid_png(const fs::path& output,
         range.hi = std::max(range.hi, v);
       }
   };
-  for (std::size_t k = 0; k < run_dirs.size(); ++k) {
-    const fs::path input = run_dirs[k] / "tool_thermal.csv";
-    if (!fs::exists(input))
-      throw std::runtime_error(
-          fmt::format("{}: no tool_thermal.csv (not a drilling run?)", run_dirs[k].string()));
-    const CsvColumns csv = read_csv_columns(input);
-    if (!csv.has("time_s"))
-      throw std::runtime_error(fmt::format("{} has no column time_s", input.string()));
-    LineChart chart;
-    const std::string name = (run_dirs[k] / "").parent_path().filename().string();
-    chart.title = k < 26 ? fmt::format("({}) {}", static_cast<char>('a' + k), name) : name;
-    chart.x_label = "time (s)";
-    chart.y_label = "temperature (°C)";
-    for (const std::string& column : csv.names())
-      if (column.starts_with("tmp_")) {
-        chart.series.push_back(series(csv, "time_s", column, tmp_legend(column)));
-        extend(x, csv.column("time_s"));
-        extend(y, csv.column(column));
-      }
-    if (chart.series.empty())
-      throw std::runtime_error(fmt::format("{} has no tmp_ columns", input.string()));
-    panels.push_back(std::move(chart));
-  }
-  // The same axes in every panel: the data of all of them, widened to nice ticks.
+  for (const LineChart& chart : panels)
+    for (const LineSeries& s : chart.series) {
+      extend(x, s.x);
+      extend(y, s.y);
+    }
+  // The same axes in every panel: that data widened to nice ticks.
   const NiceAxis common_x = nice_axis(x.lo, x.hi);
   const NiceAxis common_y = nice_axis(y.lo, y.hi);
   for (LineChart& chart : panels) {
