@@ -7,6 +7,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "commands.hpp"
@@ -68,12 +69,15 @@ void run_command(const RunArguments& args) {
 struct ResumeArguments {
   std::string run_dir;
   int threads = 0;
+  std::optional<double> depth_mm;  // drill deeper than the run's drilling.depth_mm
 };
 
 void resume_command(const ResumeArguments& args) {
   if (args.threads > 0)
     omp_set_num_threads(args.threads);
-  print_report(resume_run(run_options(args.run_dir)), args.run_dir);
+  const RunOptions options = run_options(args.run_dir);
+  print_report(args.depth_mm ? deepen_run(options, *args.depth_mm) : resume_run(options),
+               args.run_dir);
 }
 
 void check_command(const RunArguments& args) {
@@ -114,6 +118,11 @@ void add_run_commands(CLI::App& app) {
       ->add_option("--threads", resume_args->threads,
                    "OpenMP threads (default: OpenMP's; results do not depend on it)")
       ->check(kThreadCount);
+  resume
+      ->add_option("--depth-mm", resume_args->depth_mm,
+                   "Drill on to this depth below the start (mm): a finished or stopped drilling "
+                   "run continues as if its drilling.depth_mm had been this")
+      ->check(CLI::PositiveNumber);
   resume->callback([resume_args] { resume_command(*resume_args); });
 
   auto check_args = std::make_shared<RunArguments>();

@@ -587,6 +587,10 @@ RunReport RunSession::stop(RunReport report) {
 // At the end: a last row and snapshot unless one was just written, the final
 // particles, summary.json and the figures.
 RunReport RunSession::finish(RunReport report) {
+  // A finished drilling run keeps its last state, before the final rows, so
+  // that it can be drilled deeper (deepen_run).
+  if (drilling_)
+    save_checkpoint();
   if (loop_.last_row_time != now()) {
     timeseries_->add_row(timeseries_row(sim(), now()));
     if (record_)
@@ -680,14 +684,26 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
   return RunSession(scenario, options, std::nullopt, {}).run();
 }
 
+namespace {
+
+// checkpoint.ckpt of a run directory, checked against `settings_hash` (0:
+// any), and written by a run.
+SimulationSnapshot read_run_state(const std::filesystem::path& dir, std::uint64_t settings_hash,
+                                  CheckpointHeader* header) {
+  SimulationSnapshot snapshot = read_checkpoint(dir / "checkpoint.ckpt", settings_hash, header);
+  if (header->label != "run")
+    throw CheckpointError(fmt::format("{}: written by \"{}\", not by a run",
+                                      (dir / "checkpoint.ckpt").string(), header->label));
+  return snapshot;
+}
+
+}  // namespace
+
 RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir) {
   RunCheckpoint c;
   c.scenario = load_scenario_file(dir / "scenario.resolved.toml");
   CheckpointHeader header;
-  c.snapshot = read_checkpoint(dir / "checkpoint.ckpt", run_settings_hash(c.scenario), &header);
-  if (header.label != "run")
-    throw CheckpointError(fmt::format("{}: written by \"{}\", not by a run",
-                                      (dir / "checkpoint.ckpt").string(), header.label));
+  c.snapshot = read_run_state(dir, run_settings_hash(c.scenario), &header);
   c.driver_state = std::move(header.driver_state);
   const json saved = json::parse(c.driver_state);
   if (saved.contains("drilling"))
@@ -698,6 +714,48 @@ RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir) {
 RunReport resume_run(const RunOptions& options) {
   RunCheckpoint c = read_run_checkpoint(options.output_dir);
   return RunSession(c.scenario, options, std::move(c.snapshot), c.driver_state).run();
+}
+
+RunReport deepen_run(const RunOptions& options, double depth_mm) {
+  const std::filesystem::path& dir = options.output_dir;
+  const std::filesystem::path resolved = dir / "scenario.resolved.toml";
+  const Scenario shallow = load_scenario_file(resolved);
+  const auto refuse = [&](const std::string& why) {
+    throw ScenarioError(fmt::format("{}: cannot drill deeper: {}", resolved.string(), why));
+  };
+  if (!shallow.tool)
+    refuse("not a drilling run");
+  const DrillingSettings& drive = shallow.tool->drive;
+  if (drive.final_tip_height_m)
+    refuse("the run ends at drilling.final_tip_height_m; deepening sets drilling.depth_mm");
+  if (drive.keep_going_s > 0.0)
+    refuse(
+        fmt::format("the tool turns at its final depth for drilling.keep_going_s = {} s, "
+                    "which a deeper run would not",
+                    drive.keep_going_s));
+  if (!(depth_mm >= 1e3 * drive.final_depth_m))
+    refuse(fmt::format("{} mm is not below the run's depth_mm = {} mm", depth_mm,
+                       1e3 * drive.final_depth_m));
+  // Loaded as any scenario with this --set is, so a depth the sample or a
+  // torque history cannot take is refused with its key.
+  const Scenario deep =
+      load_scenario_file(resolved, {fmt::format("drilling.depth_mm={}", depth_mm)});
+
+  // The checkpoint belongs to the shallow settings, or already to the deep
+  // ones when an earlier deepening stopped between its two writes below.
+  CheckpointHeader header;
+  SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
+  const std::uint64_t deep_hash = run_settings_hash(deep);
+  if (header.settings_hash != deep_hash) {
+    if (header.settings_hash != run_settings_hash(shallow))
+      throw CheckpointError(fmt::format("{}: written for other settings than {}",
+                                        (dir / "checkpoint.ckpt").string(), resolved.string()));
+    header.settings_hash = deep_hash;
+    write_checkpoint(dir / "checkpoint.ckpt", header, snapshot);
+  }
+  write_file_atomically(resolved, resolved_toml(deep));
+  std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
+  return RunSession(deep, options, std::move(snapshot), header.driver_state).run();
 }
 
 }  // namespace cryodrill

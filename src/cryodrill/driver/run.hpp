@@ -67,6 +67,16 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
 // checkpoint.
 RunReport resume_run(const RunOptions& options);
 
+// Drills a finished (or stopped) drilling run on to `depth_mm` below the
+// start, as if its drilling.depth_mm had been that from the start: the feed
+// goes on past the old depth (a finished run ended within a heat interval of
+// it, its tip held there for those few steps). Rewrites
+// scenario.resolved.toml with the new depth and continues from checkpoint.ckpt,
+// which a finished drilling run keeps. Refuses (ScenarioError) a run that is
+// not drilling, ends at final_tip_height_m, dwells (keep_going_s), or a depth
+// above its own.
+RunReport deepen_run(const RunOptions& options, double depth_mm);
+
 // The last checkpoint of a run directory (checkpoint.ckpt, checked against
 // scenario.resolved.toml as resume_run checks it): the scenario, the
 // simulation's state, the run loop's own state (JSON text) and, for a
