@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cryodrill/parallel.hpp"
 #include "cryodrill/scenario/settings.hpp"
 
 namespace cryodrill::cli {
@@ -42,9 +43,8 @@ inline const CLI::Validator kFiniteNumber(
       return std::string();
     },
     "FINITE");
-// --threads: 1 to 4096, as simulation.threads (scenario_loader.cpp); many
-// more threads fail to start, and abort the run.
-inline const CLI::Validator kThreadCount = CLI::Range(1, 4096);
+// --threads: 1 to kMaxThreads, as simulation.threads.
+inline const CLI::Validator kThreadCount = CLI::Range(1, kMaxThreads);
 
 // Shared by the verbs that read a scenario: the file (the built-in demo when
 // `path` is empty) with its --set overrides.

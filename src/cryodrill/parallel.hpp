@@ -10,4 +10,8 @@ namespace cryodrill {
 
 constexpr std::size_t kParallelMinParticles = 512;
 
+// The most threads a run may ask for (simulation.threads, --threads): above
+// the cores of any machine we run on; many more fail to start, and abort the run.
+constexpr int kMaxThreads = 4096;
+
 }  // namespace cryodrill

@@ -43,23 +43,20 @@ std::string resolved_depth(const fs::path& run) {
   return text.substr(at, text.find('\n', at) - at);
 }
 
-// The run to 1.5 mm, once for all the tests (1 thread).
-const fs::path& deep_reference() {
-  static const fs::path run = [] {
-    const fs::path base = test::scratch_dir("deepen_reference");
-    omp_set_num_threads(1);
-    const fs::path dir = base / "run";
-    EXPECT_FALSE(run_scenario(drilling_to(base, 1.5), into(dir)).stopped);
-    return dir;
-  }();
-  return run;
+// The run to 1.5 mm on 1 thread, in its own directory for each test (ctest
+// runs the tests at once, each in its own process).
+fs::path deep_run(const std::string& test) {
+  const fs::path base = test::scratch_dir(test + "_deep");
+  omp_set_num_threads(1);
+  EXPECT_FALSE(run_scenario(drilling_to(base, 1.5), into(base / "run")).stopped);
+  return base / "run";
 }
 
 // Stopped before its feed reached 1.0 mm, then drilled to 1.5 mm: nothing of
 // the shallow end has happened yet, so every output is the deep run's, byte
 // for byte, and the resolved scenario is the deep one.
 TEST(Deepen, AStoppedRunDrilledDeeperGivesTheDeepRunsFiles) {
-  const fs::path& whole = deep_reference();
+  const fs::path whole = deep_run("deepen_stopped");
   const fs::path base = test::scratch_dir("deepen_stopped");
   const fs::path run = base / "run";
   omp_set_num_threads(2);
@@ -90,7 +87,7 @@ TEST(Deepen, AStoppedRunDrilledDeeperGivesTheDeepRunsFiles) {
 // end. So: the same steps and depth, and the bit within 10 % of how far its
 // temperature moved (measured: 2 %).
 TEST(Deepen, AFinishedRunDrilledDeeperEndsAsTheDeepRun) {
-  const fs::path& whole = deep_reference();
+  const fs::path whole = deep_run("deepen_finished");
   const fs::path base = test::scratch_dir("deepen_finished");
   const fs::path run = base / "run";
   omp_set_num_threads(2);

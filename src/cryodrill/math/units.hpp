@@ -5,5 +5,6 @@
 namespace cryodrill {
 
 constexpr double kCelsiusToKelvin = 273.15;  // K at 0 degrees C
+constexpr double kAbsoluteZeroC = -kCelsiusToKelvin;
 
 }  // namespace cryodrill

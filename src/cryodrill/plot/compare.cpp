@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "cryodrill/io/numeric_csv.hpp"
+#include "cryodrill/math/units.hpp"
 #include "cryodrill/plot/csv_columns.hpp"
 #include "cryodrill/plot/line_chart.hpp"
 
@@ -20,7 +21,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The range of a measured temperature, C: absolute zero, and far above any
 // drilling test (squared errors of larger values overflow).
-constexpr double kAbsoluteZeroC = -273.15;
 constexpr double kMaxMeasuredC = 1.0e4;
 
 bool is_tmp_column(const std::string& name) {

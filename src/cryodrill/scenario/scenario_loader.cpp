@@ -33,18 +33,16 @@
 
 #include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/io/particle_csv.hpp"
+#include "cryodrill/math/units.hpp"
 #include "cryodrill/mesh/stl.hpp"
+#include "cryodrill/parallel.hpp"
 
 namespace cryodrill {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr double kAbsoluteZeroC = -kCelsiusToKelvin;
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
-// simulation.threads at most (as the CLI's --threads): above the cores of any
-// machine we run on; many more threads fail to start, and abort the run.
-constexpr std::int64_t kMaxThreads = 4096;
 
 [[noreturn]] void fail(const std::string& where, const std::string& key_path,
                        const std::string& what) {

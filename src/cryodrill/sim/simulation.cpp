@@ -108,7 +108,7 @@ void Simulation::step() {
   }
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kKickDrift)]);
-    kick_drift(0.5 * dt, dt);
+    kick(0.5 * dt, dt);
   }
   {
     StageTimer t(stage_seconds_[static_cast<int>(Stage::kNeighbors)]);
@@ -138,51 +138,29 @@ void Simulation::run_until(double t_s) {
 
 template <class Body>
 void Simulation::for_each_moving(Body&& body) {
-  if (all_moving_) {
-    const std::size_t n = particles_.size();
+  const std::size_t count = moving_count();
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      body(i);
-  } else {
-    const std::size_t count = moving_index_.size();
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < count; ++k)
-      body(static_cast<std::size_t>(moving_index_[k]));
-  }
+  for (std::size_t k = 0; k < count; ++k)
+    body(moving_at(k));
 }
 
 template <class Body>
 void Simulation::for_each_moving_balanced(Body&& body) {
   constexpr int kChunk = 64;
-  if (all_moving_) {
-    const std::size_t n = particles_.size();
+  const std::size_t count = moving_count();
 #pragma omp for schedule(dynamic, kChunk)
-    for (std::size_t i = 0; i < n; ++i)
-      body(i);
-  } else {
-    const std::size_t count = moving_index_.size();
-#pragma omp for schedule(dynamic, kChunk)
-    for (std::size_t k = 0; k < count; ++k)
-      body(static_cast<std::size_t>(moving_index_[k]));
-  }
+  for (std::size_t k = 0; k < count; ++k)
+    body(moving_at(k));
 }
 
-void Simulation::kick(double half_dt) {
+void Simulation::kick(double half_dt, double drift_dt) {
   ParticleStore& p = particles_;
 #pragma omp parallel if (active_count_ >= kParallelMinParticles)
   for_each_moving([&](std::size_t i) {
     p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
     p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
-  });
-}
-
-void Simulation::kick_drift(double half_dt, double dt) {
-  ParticleStore& p = particles_;
-#pragma omp parallel if (active_count_ >= kParallelMinParticles)
-  for_each_moving([&](std::size_t i) {
-    p.velocity[i] += (half_dt * p.inv_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half_dt * p.inv_inertia[i]) * p.torque[i];
-    p.position[i] += dt * p.velocity[i];
+    if (drift_dt > 0.0)
+      p.position[i] += drift_dt * p.velocity[i];
   });
 }
 

@@ -199,7 +199,6 @@ class Simulation {
   // right after restore, only sleepers are reported still.
   std::size_t active_particles() const { return active_count_; }
   bool is_active(std::size_t i) const { return moving_[i] != 0; }
-  std::span<const std::uint8_t> active_flags() const { return moving_; }
   // Whether particle i is asleep now (it will not be integrated by the next
   // step); always false with sleeping off.
   bool is_asleep(std::size_t i) const { return !asleep_.empty() && asleep_[i] != 0; }
@@ -230,8 +229,9 @@ class Simulation {
   }
 
  private:
-  void kick(double half_dt);
-  void kick_drift(double half_dt, double dt);  // kick, then drift, in one pass
+  // v += a half_dt and omega += alpha half_dt for every integrated particle;
+  // with drift_dt > 0, then x += v drift_dt in the same pass.
+  void kick(double half_dt, double drift_dt = 0.0);
   // Calls body(i) for every integrated particle, as an orphaned `omp for`:
   // in equal shares per thread, or, for work that only some particles have
   // (the tool's contacts: those near it, which lie together in the store),
@@ -240,6 +240,13 @@ class Simulation {
   void for_each_moving(Body&& body);
   template <class Body>
   void for_each_moving_balanced(Body&& body);
+  // The integrated particles as 0 .. moving_count() - 1.
+  std::size_t moving_count() const {
+    return all_moving_ ? particles_.size() : moving_index_.size();
+  }
+  std::size_t moving_at(std::size_t k) const {
+    return all_moving_ ? k : static_cast<std::size_t>(moving_index_[k]);
+  }
   // Start of a step: which particles this step integrates (the floor and the
   // sleep flags); a particle that stops being integrated is brought to rest.
   void apply_domain();
