@@ -24,15 +24,19 @@
 // `name key=value ...`, so that a script can grep it:
 //   run threads=2 steps=2000 wall_s=... particle_steps_per_s=...
 //   stages threads=2 kick_drift_pct=... mesh_pct=... other_pct=... tool_rod_pct=...
+//   slabs count=... pairs=... per_slab=...        (after the first thread count's steps)
+//   slab_speedup threads=16 pair_pass=... efficiency=...
 // (the rod's step is outside the engine's stages: tool_rod is a part of other).
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -115,6 +119,54 @@ struct TimedRun {
   std::uint64_t hash = 0;
 };
 
+// How long one phase of the pair pass lasts on `threads` threads: its slabs,
+// in order, each to whichever thread is free first (schedule(dynamic, 1)),
+// until the busiest is done.
+double phase_span(std::span<const double> slab_work, int threads) {
+  std::vector<double> busy_until(static_cast<std::size_t>(threads), 0.0);
+  for (const double w : slab_work)
+    *std::min_element(busy_until.begin(), busy_until.end()) += w;
+  return *std::max_element(busy_until.begin(), busy_until.end());
+}
+
+// The pair pass's work per slab (the pairs it evaluates) and the speedup
+// the even/odd slab scheme leaves it at T threads: all even slabs, then all
+// odd ones, each phase as long as its busiest thread (phase_span). The
+// per-particle stages split evenly and are not modelled.
+void print_slab_work(const Simulation& sim) {
+  const NeighborList& list = sim.neighbors();
+  std::vector<std::uint8_t> moving(sim.particles().size());
+  for (std::size_t i = 0; i < moving.size(); ++i)
+    moving[i] = sim.is_active(i) ? 1 : 0;
+  std::vector<double> work;  // the even slabs in order, then the odd ones
+  double pairs = 0.0;
+  const auto count = [&](std::uint32_t, std::uint32_t, std::uint32_t) { pairs += 1.0; };
+  const auto end_slab = [&] {
+    work.push_back(pairs);
+    pairs = 0.0;
+  };
+  list.for_each_selected_pair(moving, count, end_slab);  // serial: outside a parallel region
+  if (work.empty())
+    list.for_each_pair(count, end_slab);  // no selection: every pair
+  const std::size_t even = (work.size() + 1) / 2;
+  const std::span<const double> phases[2] = {std::span(work).first(even),
+                                             std::span(work).subspan(even)};
+  double total = 0.0;
+  for (const double w : work)
+    total += w;
+  std::string per_slab;
+  for (std::size_t s = 0; s < work.size(); ++s)  // back in slab order
+    per_slab +=
+        fmt::format("{}{:.0f}", s == 0 ? "" : ",", s % 2 == 0 ? work[s / 2] : work[even + s / 2]);
+  fmt::print("slabs count={} pairs={:.0f} per_slab={}\n", work.size(), total, per_slab);
+  for (const int threads : {2, 4, 8, 16, 32}) {
+    const double span = phase_span(phases[0], threads) + phase_span(phases[1], threads);
+    const double speedup = span > 0.0 ? total / span : 1.0;
+    fmt::print("slab_speedup threads={} pair_pass={:.2f} efficiency={:.2f}\n", threads, speedup,
+               speedup / threads);
+  }
+}
+
 TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Options& options,
                     int threads) {
   omp_set_num_threads(threads);
@@ -147,6 +199,8 @@ TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Optio
   stages.pop_back();  // the newline
   fmt::print("{} tool_rod_pct={:.1f}\n", stages, 100.0 * rod_s / wall_s);
   fmt::print("hash threads={} state_hash={:016x}\n", threads, timed.hash);
+  if (threads == options.threads_list.front())
+    print_slab_work(sim);
   std::fflush(stdout);
   return timed;
 }
