@@ -5,8 +5,9 @@
 //   particles_final.csv     the final state, input columns plus id
 //   particles.pvd + snapshots/particles_NNNNN.vtu (and tool_NNNNN.vtu)
 //   summary.json            final and peak figures, energy balance, wall time
-//   checkpoint.ckpt         every output.checkpoint_every_wall_s and at a clean
-//                           stop; resume_run() continues from it
+//   checkpoint.ckpt         every output.checkpoint_every_wall_s, at a clean
+//                           stop and at the end of a drilling run; resume_run()
+//                           continues from it, deepen_run() drills on from it
 //   progress.txt            the progress lines (each 5 % and each
 //                           output.progress_every_wall_s), appended
 //   status.json             the last of them and where the run stands,
