@@ -121,17 +121,8 @@ DrillingRun build_drilling_run(const Scenario& scenario, const std::filesystem::
   const ToolSettings& settings = *scenario.tool;
   Simulation simulation = build_simulation(scenario);
 
-  // The tool's material must meet every particle material.
-  const MaterialTable& materials = simulation.materials();
-  const int material = materials.find(settings.material);
-  std::vector<bool> used(materials.size(), false);
-  for (const int m : simulation.particles().material)
-    used[m] = true;
-  for (int m = 0; m < materials.size(); ++m)
-    if (used[m] && !materials.pair(m, material).declared)
-      throw std::runtime_error(fmt::format(
-          "{}: no [[interaction]] for materials \"{}\" and \"{}\" (particles touch the tool)",
-          scenario.source.string(), materials[m].name, settings.material));
+  // build_simulation checked that the tool's material meets every particle material.
+  const int material = simulation.materials().find(settings.material);
 
   const ToolRodSettings& rod = settings.drive.rod;
   ToolBody tool(tool_mesh(settings), material, rod.element_length_m,

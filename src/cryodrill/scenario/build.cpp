@@ -94,6 +94,10 @@ SimulationConfig simulation_config(const Scenario& scenario) {
 
 void require_interactions(const Scenario& scenario, const MaterialTable& materials,
                           const ParticleStore& particles, const std::vector<Wall>& walls) {
+  const int tool = scenario.tool ? materials.find(scenario.tool->material) : -1;
+  if (scenario.tool && tool < 0)
+    throw std::runtime_error(fmt::format("{}: the tool's material \"{}\" is not declared",
+                                         scenario.source.string(), scenario.tool->material));
   std::vector<bool> used(materials.size(), false);
   for (int m : particles.material)
     used[m] = true;
@@ -111,6 +115,8 @@ void require_interactions(const Scenario& scenario, const MaterialTable& materia
         require(b, "particles of both touch");
     for (const Wall& w : walls)
       require(w.material, "particles touch a wall");
+    if (tool >= 0)
+      require(tool, "particles touch the tool");
   }
 }
 

@@ -16,7 +16,9 @@ SimulationConfig simulation_config(const Scenario& scenario);
 
 // Throws std::runtime_error naming the scenario and both materials when a pair
 // of materials that can touch (two particle materials in use, or a particle
-// material and a wall's) has no [[interaction]].
+// material and a wall's or the tool's) has no [[interaction]]. The loader
+// checks the same pairs with file and line; this is for the particles a
+// prepared sample or a CSV brings.
 void require_interactions(const Scenario& scenario, const MaterialTable& materials,
                           const ParticleStore& particles, const std::vector<Wall>& walls);
 
