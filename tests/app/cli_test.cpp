@@ -87,6 +87,23 @@ TEST(Cli, RunWritesTheRunDirectory) {
   EXPECT_EQ(std::count(final_csv.begin(), final_csv.end(), '\n'), 201);
 }
 
+// `resume --depth-mm` on a run that does not drill: exit 2, naming the
+// file and why; a depth that is not positive is refused by the option itself.
+TEST(Cli, DrillingDeeperRefusesARunWithoutATool) {
+  const fs::path dir = scratch("deeper");
+  write(dir / "bed.toml", kSmallBed);
+  ASSERT_EQ(cli("run " + (dir / "bed.toml").string() + " -o " + (dir / "out").string()).status, 0);
+  const Result bed = cli("resume --depth-mm 5 " + (dir / "out").string());
+  ASSERT_TRUE(WIFEXITED(bed.status)) << bed.output;
+  EXPECT_EQ(WEXITSTATUS(bed.status), 2) << bed.output;
+  EXPECT_NE(bed.output.find("scenario.resolved.toml: cannot drill deeper: not a drilling run"),
+            std::string::npos)
+      << bed.output;
+  const Result negative = cli("resume --depth-mm -1 " + (dir / "out").string());
+  EXPECT_NE(negative.status, 0) << negative.output;
+  EXPECT_NE(negative.output.find("--depth-mm"), std::string::npos) << negative.output;
+}
+
 // A full disk, simulated by a file-size limit of 16 blocks (8 to 16 KiB,
 // by the shell): the first snapshot (200 particles, about 40 KiB) cannot be
 // written. The run must stop with a message that names the file and the
