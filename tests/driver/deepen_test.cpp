@@ -1,16 +1,14 @@
 // Drilling a run deeper (cryodrill resume --depth-mm): a run to 1.0 mm,
-// drilled on to 1.5 mm, ends as the run to 1.5 mm that was never stopped.
+// stopped or finished, drilled on to 1.5 mm, ends with the files of the run
+// to 1.5 mm, byte for byte.
 #include <gtest/gtest.h>
 
 #include <omp.h>
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <string>
-#include <vector>
 
 #include "cryodrill/driver/run.hpp"
-#include "cryodrill/io/numeric_csv.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
 #include "cryodrill/sim/checkpoint.hpp"
 #include "support/cli.hpp"
@@ -52,9 +50,23 @@ fs::path deep_run(const std::string& test) {
   return base / "run";
 }
 
-// Stopped before its feed reached 1.0 mm, then drilled to 1.5 mm: nothing of
-// the shallow end has happened yet, so every output is the deep run's, byte
-// for byte, and the resolved scenario is the deep one.
+// Every output of `run` is the deep run's, byte for byte, and its resolved
+// scenario is the deep one.
+void expect_the_deep_runs_files(const fs::path& run, const fs::path& deep) {
+  EXPECT_EQ(resolved_depth(run), "depth_mm = 1.5");
+  for (const char* file :
+       {"particles_final.csv", "timeseries.csv", "drilling.csv", "tool_thermal.csv",
+        "tool_elements.csv", "energy.csv", "soil.csv", "particles.pvd"})
+    EXPECT_EQ(test::read_text(run / file), test::read_text(deep / file)) << file;
+  const auto drilling_summary = [](const fs::path& dir) {
+    return nlohmann::json::parse(test::read_text(dir / "summary.json")).at("drilling");
+  };
+  EXPECT_EQ(drilling_summary(run), drilling_summary(deep));
+  // The rewritten checkpoint belongs to the deep settings: a plain resume takes it.
+  EXPECT_NO_THROW(read_run_checkpoint(run));
+}
+
+// Stopped before its feed reached 1.0 mm, then drilled to 1.5 mm.
 TEST(Deepen, AStoppedRunDrilledDeeperGivesTheDeepRunsFiles) {
   const fs::path whole = deep_run("deepen_stopped");
   const fs::path base = test::scratch_dir("deepen_stopped");
@@ -64,29 +76,15 @@ TEST(Deepen, AStoppedRunDrilledDeeperGivesTheDeepRunsFiles) {
   stopping.should_stop = [calls = 0]() mutable { return ++calls == 5000; };
   ASSERT_TRUE(run_scenario(drilling_to(base, 1.0), stopping).stopped);
   EXPECT_EQ(resolved_depth(run), "depth_mm = 1.0");
-
-  const RunReport deepened = deepen_run(into(run), 1.5);
-  ASSERT_FALSE(deepened.stopped);
-  EXPECT_EQ(resolved_depth(run), "depth_mm = 1.5");
-  for (const char* file :
-       {"particles_final.csv", "timeseries.csv", "drilling.csv", "tool_thermal.csv",
-        "tool_elements.csv", "energy.csv", "soil.csv", "particles.pvd"})
-    EXPECT_EQ(test::read_text(run / file), test::read_text(whole / file)) << file;
-  const auto drilling_summary = [](const fs::path& dir) {
-    return nlohmann::json::parse(test::read_text(dir / "summary.json")).at("drilling");
-  };
-  EXPECT_EQ(drilling_summary(run), drilling_summary(whole));
-  // The rewritten checkpoint belongs to the deep settings: a plain resume takes it.
-  EXPECT_NO_THROW(read_run_checkpoint(run));
+  ASSERT_FALSE(deepen_run(into(run), 1.5).stopped);
+  expect_the_deep_runs_files(run, whole);
 }
 
-// Finished at 1.0 mm, then drilled to 1.5 mm. The finished run held its tip
-// at 1.0 mm for the rest of a heat interval (at most 421 steps, 2.5 ms of
-// the 151 ms run), where the deep run went on down; the bed is chaotic, so that
-// small difference grows: the contacts and the soil's maximum differ at the
-// end. So: the same steps and depth, and the bit within 10 % of how far its
-// temperature moved (measured: 2 %).
-TEST(Deepen, AFinishedRunDrilledDeeperEndsAsTheDeepRun) {
+// Finished at 1.0 mm, then drilled to 1.5 mm. After its last heat update
+// before the feed ended, the finished run held its tip at 1.0 mm where the
+// deep run went on down (up to 421 steps here); its checkpoint is from that
+// heat update, so the deepened run never sees the held steps.
+TEST(Deepen, AFinishedRunDrilledDeeperGivesTheDeepRunsFiles) {
   const fs::path whole = deep_run("deepen_finished");
   const fs::path base = test::scratch_dir("deepen_finished");
   const fs::path run = base / "run";
@@ -94,18 +92,7 @@ TEST(Deepen, AFinishedRunDrilledDeeperEndsAsTheDeepRun) {
   ASSERT_FALSE(run_scenario(drilling_to(base, 1.0), into(run)).stopped);
   ASSERT_TRUE(fs::exists(run / "checkpoint.ckpt")) << "a finished drilling run keeps its state";
   ASSERT_FALSE(deepen_run(into(run), 1.5).stopped);
-
-  const NumericCsv ours = read_numeric_csv(run / "tool_thermal.csv");
-  const NumericCsv theirs = read_numeric_csv(whole / "tool_thermal.csv");
-  ASSERT_EQ(ours.rows.size(), theirs.rows.size());
-  const std::vector<double>& a = ours.rows.back();
-  const std::vector<double>& b = theirs.rows.back();
-  EXPECT_EQ(a[0], b[0]);    // time_s
-  EXPECT_EQ(a[1], b[1]);    // depth_mm
-  ASSERT_GE(a.size(), 3u);  // time, depth, the bit's TMP
-  const double moved = std::abs(b[2] - theirs.rows.front()[2]);
-  EXPECT_GT(moved, 0.01) << "the bit's temperature must move for the check to mean much";
-  EXPECT_NEAR(a[2], b[2], 0.1 * moved) << ours.columns[2];
+  expect_the_deep_runs_files(run, whole);
 }
 
 TEST(Deepen, WhatCannotBeDrilledDeeperIsRefusedWithItsCause) {

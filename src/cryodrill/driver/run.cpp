@@ -244,6 +244,12 @@ class RunSession {
   double now() const { return scale_ * (sim().time() - start_time_); }
   // A drilling run ends at a heat update, where rod and soil agree.
   bool done() const { return now() >= end_s_ && (!drilling_ || drilling_->at_heat_update()); }
+  // A drilling run's checkpoint is taken at the last heat update before its
+  // feed ends, and not after it when the run does not dwell: after it the tip
+  // stops at the final depth, where a deeper run goes on down, so that
+  // checkpoint is the one a run drilled deeper starts from (deepen_run).
+  bool last_heat_update_of_feed() const;
+  bool past_feed_end() const;
   void step();
   void write_outputs_due();
   void write_snapshot();
@@ -419,13 +425,27 @@ RunReport RunSession::run() {
       return stop(report(omp_get_wtime() - start_wall_));
     }
     const double every = scenario_.output.checkpoint_every_wall_s;
-    if (every > 0.0 && omp_get_wtime() - last_checkpoint_wall_ >= every) {
+    const bool due = every > 0.0 && omp_get_wtime() - last_checkpoint_wall_ >= every;
+    if (last_heat_update_of_feed() || (due && !past_feed_end())) {
       save_checkpoint();
       last_checkpoint_wall_ = omp_get_wtime();
     }
     step();
     moving_steps_ += static_cast<double>(sim().active_particles());
   }
+}
+
+bool RunSession::last_heat_update_of_feed() const {
+  if (!drilling_ || !drilling_->at_heat_update())
+    return false;
+  const double t = drilling_->time(), feed_end = drilling_->feed_end_s();
+  const double interval = sim().thermal_every() * sim().time_step();
+  return t < feed_end && t + interval >= feed_end;
+}
+
+bool RunSession::past_feed_end() const {
+  return drilling_ && scenario_.tool->drive.keep_going_s == 0.0 &&
+         drilling_->time() >= drilling_->feed_end_s();
 }
 
 void RunSession::step() {
@@ -587,10 +607,6 @@ RunReport RunSession::stop(RunReport report) {
 // At the end: a last row and snapshot unless one was just written, the final
 // particles, summary.json and the figures.
 RunReport RunSession::finish(RunReport report) {
-  // A finished drilling run keeps its last state, before the final rows, so
-  // that it can be drilled deeper (deepen_run).
-  if (drilling_)
-    save_checkpoint();
   if (loop_.last_row_time != now()) {
     timeseries_->add_row(timeseries_row(sim(), now()));
     if (record_)

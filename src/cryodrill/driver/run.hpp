@@ -6,8 +6,9 @@
 //   particles.pvd + snapshots/particles_NNNNN.vtu (and tool_NNNNN.vtu)
 //   summary.json            final and peak figures, energy balance, wall time
 //   checkpoint.ckpt         every output.checkpoint_every_wall_s, at a clean
-//                           stop and at the end of a drilling run; resume_run()
-//                           continues from it, deepen_run() drills on from it
+//                           stop and at a drilling run's last heat update
+//                           before its feed ends; resume_run() continues from
+//                           it, deepen_run() drills on from it
 //   progress.txt            the progress lines (each 5 % and each
 //                           output.progress_every_wall_s), appended
 //   status.json             the last of them and where the run stands,
@@ -69,13 +70,13 @@ RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
 RunReport resume_run(const RunOptions& options);
 
 // Drills a finished (or stopped) drilling run on to `depth_mm` below the
-// start, as if its drilling.depth_mm had been that from the start: the feed
-// goes on past the old depth (a finished run ended within a heat interval of
-// it, its tip held there for those few steps). Rewrites
-// scenario.resolved.toml with the new depth and continues from checkpoint.ckpt,
-// which a finished drilling run keeps. Refuses (ScenarioError) a run that is
-// not drilling, ends at final_tip_height_m, dwells (keep_going_s), or a depth
-// above its own.
+// start, as if its drilling.depth_mm had been that from the start: from
+// checkpoint.ckpt, which a finished run took at its last heat update before
+// its feed ended, the feed goes on past the old depth, and the run ends with
+// the files of a run to `depth_mm`, byte for byte. Rewrites
+// scenario.resolved.toml with the new depth. Refuses (ScenarioError) a run
+// that is not drilling, ends at final_tip_height_m, dwells (keep_going_s),
+// or a depth above its own.
 RunReport deepen_run(const RunOptions& options, double depth_mm);
 
 // The last checkpoint of a run directory (checkpoint.ckpt, checked against
