@@ -439,6 +439,7 @@ bool RunSession::last_heat_update_of_feed() const {
   if (!drilling_ || !drilling_->at_heat_update())
     return false;
   const double t = drilling_->time(), feed_end = drilling_->feed_end_s();
+  // At a heat update, thermal_every() is the length of the interval it starts.
   const double interval = sim().thermal_every() * sim().time_step();
   return t < feed_end && t + interval >= feed_end;
 }
