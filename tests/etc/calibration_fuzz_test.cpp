@@ -175,9 +175,10 @@ std::string outcome(const Mutation& m, const fs::path& file, std::size_t& loaded
   } catch (const CalibrationError& error) {
     const std::string message = error.what();
     // The key's line, or the line of its element in an array written over
-    // several lines.
+    // several lines; for a key that is not there, the line of the table
+    // that lacks it, if any (as a scenario's refusals give it).
     const std::regex where(line > 0 ? "^" + file.string() + ":[0-9]+: "
-                                    : "^" + file.string() + ": ");
+                                    : "^" + file.string() + "(:[0-9]+)?: ");
     if (!std::regex_search(message, where))
       return fmt::format("refused without the file and line {}: {}", line, message);
     if (message.find(m.key) == std::string::npos)
@@ -244,9 +245,11 @@ TEST(CalibrationFuzz, WrongTypesAndValuesOutOfRangeAreRefusedNamingTheKey) {
            {"targets_w_mk = [0.2]\nsource_radius_m = -1.0", "source_radius_m"},
            {"targets_w_mk = [0.2]\ncentre_points = 2.5", "centre_points"},
            {"targets_w_mk = [0.2]\ncentre_points = 1e300", "centre_points"}}) {
+    // The key, or its element ("targets_w_mk[0]: ").
     const std::string message = refusal_of(text);
     EXPECT_NE(message.find("c.toml:"), std::string::npos) << text << ": " << message;
-    EXPECT_NE(message.find(key + ": "), std::string::npos) << text << ": " << message;
+    EXPECT_TRUE(std::regex_search(message, std::regex(key + "(\\[[0-9]+\\])?: ")))
+        << text << ": " << message;
   }
   EXPECT_EQ(refusal_of("targets_w_mk = [0.2]\n"), "");
 }

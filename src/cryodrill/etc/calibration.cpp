@@ -21,7 +21,9 @@
 #include "cryodrill/sample/prepare.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
 #include "cryodrill/scenario/build.hpp"
+#include "cryodrill/scenario/key_table.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "cryodrill/scenario/toml_reader.hpp"
 
 namespace cryodrill {
 
@@ -36,46 +38,6 @@ constexpr int kMaxCentrePoints = 100;
     throw CalibrationError(
         fmt::format("{}:{}: {}: {}", file.string(), node->source().begin.line, key, problem));
   throw CalibrationError(fmt::format("{}: {}: {}", file.string(), key, problem));
-}
-
-// A finite number (an integer or a float).
-double number(const toml::node& node, const std::filesystem::path& file, const std::string& key) {
-  const auto v = node.is_number() ? node.value<double>() : std::nullopt;
-  if (!v)
-    bad_key(file, key, "must be a number", &node);
-  if (!std::isfinite(*v))
-    bad_key(file, key, fmt::format("must be finite (got {})", *v), &node);
-  return *v;
-}
-
-std::vector<double> numbers(const toml::node* node, const std::filesystem::path& file,
-                            const std::string& key) {
-  const toml::array* array = node ? node->as_array() : nullptr;
-  if (!array)
-    bad_key(file, key, "must be an array of numbers", node);
-  std::vector<double> out;
-  for (const toml::node& item : *array)
-    out.push_back(number(item, file, key));
-  return out;
-}
-
-std::string text(const toml::node& node, const std::filesystem::path& file,
-                 const std::string& key) {
-  const auto v = node.value<std::string>();
-  if (!v || !node.is_string())
-    bad_key(file, key, "must be a string", &node);
-  return *v;
-}
-
-std::vector<std::string> texts(const toml::node& node, const std::filesystem::path& file,
-                               const std::string& key) {
-  const toml::array* array = node.as_array();
-  if (!array)
-    bad_key(file, key, "must be an array of strings", &node);
-  std::vector<std::string> out;
-  for (const toml::node& item : *array)
-    out.push_back(text(item, file, key));
-  return out;
 }
 
 // Least-squares closeness to the target, with a faint pull to the design
@@ -154,6 +116,110 @@ std::vector<double> run_tests(const std::vector<FactorValues>& points, const Vir
   return etc;
 }
 
+// A calibration file is read as a scenario is (scenario/toml_reader.hpp):
+// each key is converted and range-checked by a TableReader, and a refusal
+// names the file, the line and the key.
+std::vector<std::string> read_strings(const TableReader& reader, std::string_view key) {
+  std::vector<std::string> out;
+  const toml::node& node = reader.require(key);
+  const toml::array* array = node.as_array();
+  if (array == nullptr)
+    fail(reader.origins().where(node), reader.key_path(key),
+         "expected an array of strings, got " + type_name(node));
+  for (std::size_t i = 0; i < array->size(); ++i)
+    out.push_back(
+        to_string(reader.origins(), (*array)[i], fmt::format("{}[{}]", reader.key_path(key), i)));
+  return out;
+}
+
+void read_calibration_scenario(const TableReader& reader, CalibrationSettings& s) {
+  if (reader.find("scenario") != nullptr)  // resolved against the file's folder below
+    s.scenario = reader.required_string("scenario");
+}
+
+void read_zones(const TableReader& reader, CalibrationSettings& s) {
+  if (reader.find("zones") != nullptr)
+    s.zones = read_strings(reader, "zones");
+}
+
+void read_targets(const TableReader& reader, CalibrationSettings& s) {
+  const toml::node* node = reader.find("targets_w_mk");
+  if (node == nullptr)
+    return;
+  const toml::array* array = node->as_array();
+  if (array == nullptr)
+    fail(reader.origins().where(*node), "targets_w_mk",
+         "expected an array of numbers, got " + type_name(*node));
+  for (std::size_t i = 0; i < array->size(); ++i)
+    s.targets_w_mk.push_back(
+        to_number(reader.origins(), (*array)[i], fmt::format("targets_w_mk[{}]", i), kPositive));
+}
+
+void read_target_names(const TableReader& reader, CalibrationSettings& s) {
+  if (reader.find("target_names") != nullptr)
+    s.target_names = read_strings(reader, "target_names");
+}
+
+void read_method(const TableReader& reader, CalibrationSettings& s) {
+  if (reader.find("method") == nullptr)
+    return;
+  try {
+    s.etc.method = etc_method_from_string(reader.required_string("method"));
+  } catch (const std::invalid_argument& error) {
+    fail(reader.origins().where(*reader.find("method")), "method", error.what());
+  }
+}
+
+// [factors.<name>]: range = [low, high], 0 < low < high, and optionally a
+// fixed value within it.
+void read_factors(const TableReader& reader, CalibrationSettings& s) {
+  const toml::table* factors = reader.subtable("factors");
+  if (factors == nullptr)
+    return;
+  const std::vector<std::string_view> names(kFactorNames.begin(), kFactorNames.end());
+  const TableReader factors_reader(reader.origins(), *factors, "factors", names, "factors");
+  for (int i = 0; i < kFactors; ++i) {
+    const toml::table* table = factors_reader.subtable(kFactorNames[i]);
+    if (table == nullptr)
+      continue;
+    const TableReader factor(reader.origins(), *table, factors_reader.key_path(kFactorNames[i]),
+                             {"range", "fixed"});
+    const auto range = to_numbers<2>(reader.origins(), factor.require("range"),
+                                     factor.key_path("range"), kPositive);
+    if (!(range[1] > range[0]))
+      fail(reader.origins().where(*factor.find("range")), factor.key_path("range"),
+           fmt::format("must be [low, high] with low < high (got [{}, {}])", range[0], range[1]));
+    CalibrationFactor& f = s.factors[i];
+    f.low = range[0];
+    f.high = range[1];
+    if (factor.find("fixed") != nullptr)
+      f.fixed = factor.required_number("fixed", {f.low, true, f.high, true});
+  }
+}
+
+const std::vector<Key<CalibrationSettings>>& calibration_keys() {
+  static const std::vector<Key<CalibrationSettings>> keys = {
+      {.name = "scenario", .read = read_calibration_scenario},
+      {.name = "material", .field = &CalibrationSettings::material},
+      {.name = "zones", .read = read_zones},
+      {.name = "targets_w_mk", .read = read_targets},
+      {.name = "target_names", .read = read_target_names},
+      {.name = "centre_points",
+       .field = &CalibrationSettings::centre_points,
+       .integers = {.min = 1, .max = kMaxCentrePoints}},
+      {.name = "log_scale", .field = &CalibrationSettings::log_scale},
+      {.name = "method", .read = read_method},
+      {.name = "line_power_w_m",
+       .field = +[](CalibrationSettings& s) -> double& { return s.etc.hotwire.line_power_w_m; },
+       .bounds = kPositive},
+      {.name = "source_radius_m",
+       .field = +[](CalibrationSettings& s) -> double& { return s.etc.hotwire.source_radius_m; },
+       .bounds = kNonNegative},
+      {.name = "factors", .read = read_factors},
+  };
+  return keys;
+}
+
 }  // namespace
 
 CalibrationSettings load_calibration_file(const std::filesystem::path& path) {
@@ -166,84 +232,18 @@ CalibrationSettings load_calibration_file(const std::filesystem::path& path) {
   }
   CalibrationSettings s;
   s.source = path;
-  const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
-  for (const auto& [key, node] : root) {
-    const std::string name(key.str());
-    if (name == "scenario") {
-      s.scenario = (base / text(node, path, name)).lexically_normal();
-    } else if (name == "material") {
-      s.material = text(node, path, name);
-    } else if (name == "zones") {
-      s.zones = texts(node, path, name);
-    } else if (name == "targets_w_mk") {
-      s.targets_w_mk = numbers(&node, path, name);
-      for (const double t : s.targets_w_mk)
-        if (!(t > 0.0))
-          bad_key(path, name, "every target must be > 0", &node);
-    } else if (name == "target_names") {
-      s.target_names = texts(node, path, name);
-    } else if (name == "centre_points") {
-      const double points = number(node, path, name);
-      if (!node.is_integer() || points < 1.0 || points > kMaxCentrePoints)
-        bad_key(path, name, fmt::format("must be an integer from 1 to {}", kMaxCentrePoints),
-                &node);
-      s.centre_points = static_cast<int>(points);
-    } else if (name == "log_scale") {
-      const auto v = node.value<bool>();
-      if (!v || !node.is_boolean())
-        bad_key(path, name, "must be true or false", &node);
-      s.log_scale = *v;
-    } else if (name == "method") {
-      try {
-        s.etc.method = etc_method_from_string(text(node, path, name));
-      } catch (const std::invalid_argument& error) {
-        bad_key(path, name, error.what(), &node);
-      }
-    } else if (name == "line_power_w_m") {
-      s.etc.hotwire.line_power_w_m = number(node, path, name);
-      if (!(s.etc.hotwire.line_power_w_m > 0.0))
-        bad_key(path, name, "must be > 0", &node);
-    } else if (name == "source_radius_m") {
-      s.etc.hotwire.source_radius_m = number(node, path, name);
-      if (!(s.etc.hotwire.source_radius_m >= 0.0))
-        bad_key(path, name, "must be >= 0 (0: one mean diameter)", &node);
-    } else if (name == "factors") {
-      const toml::table* factors = node.as_table();
-      if (!factors)
-        bad_key(path, name, "must be a table", &node);
-      for (const auto& [factor_key, factor_node] : *factors) {
-        const std::string factor(factor_key.str());
-        const auto it = std::find(kFactorNames.begin(), kFactorNames.end(), factor);
-        if (it == kFactorNames.end())
-          bad_key(path, "factors." + factor,
-                  "unknown factor (conductivity_w_mk, shear_modulus_pa, diameter_m)", &factor_node);
-        CalibrationFactor& f = s.factors[it - kFactorNames.begin()];
-        const toml::table* t = factor_node.as_table();
-        if (!t)
-          bad_key(path, "factors." + factor, "must be a table with range = [low, high]",
-                  &factor_node);
-        for (const auto& [factor_field, field_node] : *t)
-          if (factor_field.str() != "range" && factor_field.str() != "fixed")
-            bad_key(path, fmt::format("factors.{}.{}", factor, factor_field.str()),
-                    "unknown key (range, fixed)", &field_node);
-        const std::string range_key = "factors." + factor + ".range";
-        const std::vector<double> range = numbers(t->get("range"), path, range_key);
-        if (range.size() != 2 || !(range[0] > 0.0) || !(range[1] > range[0]))
-          bad_key(path, range_key, "must be [low, high] with 0 < low < high", t->get("range"));
-        f.low = range[0];
-        f.high = range[1];
-        if (const toml::node* fixed = t->get("fixed")) {
-          f.fixed = number(*fixed, path, "factors." + factor + ".fixed");
-          if (*f.fixed < f.low || *f.fixed > f.high)
-            bad_key(path, "factors." + factor + ".fixed", "must lie within the range", fixed);
-        }
-      }
-    } else {
-      bad_key(path, name, "unknown key", &node);
-    }
+  try {
+    const Origins origins(path.string());
+    const auto& keys = calibration_keys();
+    read_keys(TableReader(origins, root, "", key_names(keys), "at the top level"), keys, s);
+  } catch (const ScenarioError& error) {
+    throw CalibrationError(error.what());
   }
+
+  // What must be there, which no line can point at when it is not.
   if (s.scenario.empty())
     bad_key(path, "scenario", "required");
+  s.scenario = (std::filesystem::absolute(path).parent_path() / s.scenario).lexically_normal();
   if (s.targets_w_mk.empty())
     bad_key(path, "targets_w_mk", "at least one target is required", root.get("targets_w_mk"));
   if (!s.target_names.empty() && s.target_names.size() != s.targets_w_mk.size())

@@ -36,129 +36,17 @@
 #include "cryodrill/math/units.hpp"
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/parallel.hpp"
+#include "cryodrill/scenario/key_table.hpp"
+#include "cryodrill/scenario/toml_reader.hpp"
 
 namespace cryodrill {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr std::int64_t kInt64Max = std::numeric_limits<std::int64_t>::max();
 
-[[noreturn]] void fail(const std::string& where, const std::string& key_path,
-                       const std::string& what) {
-  throw ScenarioError(fmt::format("{}: {}: {}", where, key_path, what));
-}
-
 [[noreturn]] void fail_override(const std::string& override_text, const std::string& what) {
   throw ScenarioError(fmt::format("--set {}: {}", override_text, what));
-}
-
-std::string join(const std::vector<std::string_view>& words, std::string_view separator) {
-  std::string joined;
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    if (i > 0)
-      joined += separator;
-    joined += words[i];
-  }
-  return joined;
-}
-
-// "a string", "an integer", ... for "expected X, got Y" messages.
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a floating-point number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "nothing";
-  }
-}
-
-// The double a decimal text reads as.
-double parse_double(const std::string& text) {
-  double value = 0.0;
-  std::from_chars(text.data(), text.data() + text.size(), value);
-  return value;
-}
-
-// Shortest text that reads back as the same double, always with a '.' or an
-// exponent so that TOML sees a float; large magnitudes in exponent form (4e+07).
-std::string format_number(double value) {
-  if (std::abs(value) >= 1e6 && std::isfinite(value)) {
-    for (int digits = 0; digits <= 17; ++digits) {
-      std::string text = fmt::format("{:.{}e}", value, digits);
-      if (parse_double(text) == value)
-        return text;
-    }
-  }
-  std::string text = fmt::format("{}", value);
-  if (text.find_first_of(".eEn") == std::string::npos)
-    text += ".0";
-  return text;
-}
-
-// A TOML basic string.
-std::string quote(std::string_view text) {
-  std::string quoted = "\"";
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '"') {
-      quoted += "\\\"";
-    } else if (c == '\\') {
-      quoted += "\\\\";
-    } else if (byte < 0x20 || byte == 0x7f) {
-      quoted += fmt::format("\\u{:04X}", static_cast<unsigned>(byte));
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "\"";
-}
-
-// The value to write in the file so that the loader's conversion `load` gives
-// back exactly `stored`, starting from `nearest` (the inverse conversion): the
-// shortest decimal that does, else a double within a few ulps of `nearest`
-// that does, else `nearest` itself.
-template <class Load>
-double file_value(double stored, double nearest, Load load) {
-  for (int digits = 1; digits <= 17; ++digits) {
-    const double candidate = parse_double(fmt::format("{:.{}g}", nearest, digits));
-    if (load(candidate) == stored)
-      return candidate;
-  }
-  double up = nearest;
-  double down = nearest;
-  for (int step = 0; step < 8; ++step) {
-    up = std::nextafter(up, kInfinity);
-    if (load(up) == stored)
-      return up;
-    down = std::nextafter(down, -kInfinity);
-    if (load(down) == stored)
-      return down;
-  }
-  return nearest;
-}
-
-double celsius_to_kelvin(double celsius) {
-  return celsius + kCelsiusToKelvin;
-}
-double kelvin_to_celsius(double kelvin) {
-  return file_value(kelvin, kelvin - kCelsiusToKelvin, celsius_to_kelvin);
 }
 
 // The drilling keys in the paper's units.
@@ -168,278 +56,6 @@ double mm_min_to_m_s(double mm_min) {
 double mm_to_m(double mm) {
   return mm * 1e-3;
 }
-
-// Where the nodes of the document come from: a line of the scenario file, or an
-// override.
-class Origins {
- public:
-  explicit Origins(std::string file) : file_(std::move(file)) {}
-
-  // Records that `node` and everything below it were written by an override.
-  void mark(const toml::node& node, const std::string& override_text) {
-    by_override_[&node] = override_text;
-    if (const toml::table* table = node.as_table()) {
-      for (auto&& [key, child] : *table)
-        mark(child, override_text);
-    } else if (const toml::array* array = node.as_array()) {
-      for (const toml::node& child : *array)
-        mark(child, override_text);
-    }
-  }
-
-  // "<file>:<line>" or "--set KEY=VALUE".
-  std::string where(const toml::node& node) const {
-    if (const auto it = by_override_.find(&node); it != by_override_.end()) {
-      return "--set " + it->second;
-    }
-    return fmt::format("{}:{}", file_, std::max<toml::source_index>(node.source().begin.line, 1));
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::unordered_map<const toml::node*, std::string> by_override_;
-};
-
-// An allowed range of a number, and the words for it.
-struct Bounds {
-  double low = -kInfinity;
-  bool low_inclusive = false;
-  double high = kInfinity;
-  bool high_inclusive = false;
-
-  bool contains(double value) const {
-    const bool above_low = low_inclusive ? value >= low : value > low;
-    const bool below_high = high_inclusive ? value <= high : value < high;
-    return above_low && below_high;
-  }
-
-  std::string describe() const {
-    if (high == kInfinity)
-      return fmt::format("must be {} {}", low_inclusive ? ">=" : ">", low);
-    return fmt::format("must be in {}{}, {}{}", low_inclusive ? "[" : "(", low, high,
-                       high_inclusive ? "]" : ")");
-  }
-};
-
-constexpr Bounds kAnyNumber{};
-constexpr Bounds kPositive{0.0, false, kInfinity, false};
-constexpr Bounds kNonNegative{0.0, true, kInfinity, false};
-constexpr Bounds kAboveAbsoluteZero{kAbsoluteZeroC, false, kInfinity, false};
-
-// Value conversions: each checks the type and range of one node.
-double to_number(const Origins& origins, const toml::node& node, const std::string& path,
-                 const Bounds& bounds) {
-  double value = 0.0;
-  if (const auto* integer = node.as_integer()) {
-    value = static_cast<double>(integer->get());
-  } else if (const auto* floating = node.as_floating_point()) {
-    value = floating->get();
-  } else {
-    fail(origins.where(node), path, "expected a number, got " + type_name(node));
-  }
-  if (!std::isfinite(value))
-    fail(origins.where(node), path, "must be a finite number");
-  if (!bounds.contains(value)) {
-    fail(origins.where(node), path, fmt::format("{} (got {})", bounds.describe(), value));
-  }
-  return value;
-}
-
-std::int64_t to_integer(const Origins& origins, const toml::node& node, const std::string& path,
-                        std::int64_t minimum, std::int64_t maximum) {
-  const auto* integer = node.as_integer();
-  if (integer == nullptr) {
-    fail(origins.where(node), path, "expected an integer, got " + type_name(node));
-  }
-  const std::int64_t value = integer->get();
-  if (value < minimum) {
-    fail(origins.where(node), path, fmt::format("must be >= {} (got {})", minimum, value));
-  }
-  if (value > maximum) {
-    fail(origins.where(node), path, fmt::format("must be <= {} (got {})", maximum, value));
-  }
-  return value;
-}
-
-std::string to_string(const Origins& origins, const toml::node& node, const std::string& path) {
-  const auto* string = node.as_string();
-  if (string == nullptr)
-    fail(origins.where(node), path, "expected a string, got " + type_name(node));
-  return string->get();
-}
-
-const toml::array& to_array(const Origins& origins, const toml::node& node, const std::string& path,
-                            std::size_t size, std::string_view of) {
-  const toml::array* array = node.as_array();
-  if (array == nullptr) {
-    fail(origins.where(node), path,
-         fmt::format("expected an array of {} {}, got {}", size, of, type_name(node)));
-  }
-  if (array->size() != size) {
-    fail(origins.where(node), path,
-         fmt::format("expected an array of {} {}, got {} element{}", size, of, array->size(),
-                     array->size() == 1 ? "" : "s"));
-  }
-  return *array;
-}
-
-template <std::size_t N>
-std::array<double, N> to_numbers(const Origins& origins, const toml::node& node,
-                                 const std::string& path, const Bounds& bounds) {
-  const toml::array& array = to_array(origins, node, path, N, "numbers");
-  std::array<double, N> numbers{};
-  for (std::size_t i = 0; i < N; ++i) {
-    numbers[i] = to_number(origins, array[i], fmt::format("{}[{}]", path, i), bounds);
-  }
-  return numbers;
-}
-
-// Reads the keys of one table. The constructor rejects keys not in `allowed`.
-class TableReader {
- public:
-  TableReader(const Origins& origins, const toml::table& table, std::string path,
-              std::vector<std::string_view> allowed, std::string_view kind = "")
-      : origins_(origins), table_(table), path_(std::move(path)) {
-    for (auto&& [key, node] : table_) {
-      if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end()) {
-        const std::string here = kind.empty() ? std::string("here") : std::string(kind);
-        fail(origins_.where(node), key_path(key.str()),
-             fmt::format("unknown key (allowed {}: {})", here, join(allowed, ", ")));
-      }
-    }
-  }
-
-  const Origins& origins() const { return origins_; }
-  const std::string& path() const { return path_; }
-  std::string where() const { return origins_.where(table_); }
-
-  std::string key_path(std::string_view key) const {
-    return path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
-  }
-
-  const toml::node* find(std::string_view key) const { return table_.get(key); }
-
-  // A required key; missing, the message points at the enclosing table.
-  const toml::node& require(std::string_view key) const {
-    const toml::node* node = table_.get(key);
-    if (node == nullptr)
-      fail(where(), key_path(key), "missing (required)");
-    return *node;
-  }
-
-  double number(std::string_view key, double fallback, const Bounds& bounds) const {
-    const toml::node* node = find(key);
-    return node == nullptr ? fallback : to_number(origins_, *node, key_path(key), bounds);
-  }
-
-  double required_number(std::string_view key, const Bounds& bounds) const {
-    return to_number(origins_, require(key), key_path(key), bounds);
-  }
-
-  std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t minimum,
-                       std::int64_t maximum) const {
-    const toml::node* node = find(key);
-    return node == nullptr ? fallback
-                           : to_integer(origins_, *node, key_path(key), minimum, maximum);
-  }
-
-  std::int64_t required_integer(std::string_view key, std::int64_t minimum,
-                                std::int64_t maximum) const {
-    return to_integer(origins_, require(key), key_path(key), minimum, maximum);
-  }
-
-  bool boolean(std::string_view key, bool fallback) const {
-    const toml::node* node = find(key);
-    if (node == nullptr)
-      return fallback;
-    const auto* value = node->as_boolean();
-    if (value == nullptr)
-      fail(origins_.where(*node), key_path(key), "expected a boolean, got " + type_name(*node));
-    return value->get();
-  }
-
-  std::string required_string(std::string_view key) const {
-    return to_string(origins_, require(key), key_path(key));
-  }
-
-  // One of a fixed set of words (type = "plane").
-  std::string required_choice(std::string_view key, std::vector<std::string_view> choices) const {
-    std::string value = required_string(key);
-    if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-      std::vector<std::string> quoted;
-      for (const std::string_view choice : choices)
-        quoted.push_back(quote(choice));
-      std::vector<std::string_view> words(quoted.begin(), quoted.end());
-      fail(origins_.where(*find(key)), key_path(key),
-           fmt::format("expected {}, got {}", join(words, " or "), quote(value)));
-    }
-    return value;
-  }
-
-  Vec3 vec3(std::string_view key, const Vec3& fallback) const {
-    const toml::node* node = find(key);
-    if (node == nullptr)
-      return fallback;
-    const auto xyz = to_numbers<3>(origins_, *node, key_path(key), kAnyNumber);
-    return {xyz[0], xyz[1], xyz[2]};
-  }
-
-  Vec3 required_vec3(std::string_view key) const {
-    require(key);
-    return vec3(key, {});
-  }
-
-  std::array<double, 2> vec2(std::string_view key, const std::array<double, 2>& fallback) const {
-    const toml::node* node = find(key);
-    return node == nullptr ? fallback : to_numbers<2>(origins_, *node, key_path(key), kAnyNumber);
-  }
-
-  // An optional sub-table; nullptr when absent.
-  const toml::table* subtable(std::string_view key) const {
-    const toml::node* node = find(key);
-    if (node == nullptr)
-      return nullptr;
-    const toml::table* table = node->as_table();
-    if (table == nullptr) {
-      fail(origins_.where(*node), key_path(key), "expected a table, got " + type_name(*node));
-    }
-    return table;
-  }
-
-  const toml::table& required_subtable(std::string_view key) const {
-    require(key);
-    return *subtable(key);
-  }
-
-  // The tables of an array of tables ([[key]]); empty when absent.
-  std::vector<const toml::table*> array_of_tables(std::string_view key) const {
-    std::vector<const toml::table*> tables;
-    const toml::node* node = find(key);
-    if (node == nullptr)
-      return tables;
-    const toml::array* array = node->as_array();
-    if (array == nullptr) {
-      fail(origins_.where(*node), key_path(key),
-           fmt::format("expected an array of tables ([[{}]]), got {}", key, type_name(*node)));
-    }
-    for (std::size_t i = 0; i < array->size(); ++i) {
-      const toml::node& element = (*array)[i];
-      if (!element.is_table()) {
-        fail(origins_.where(element), fmt::format("{}[{}]", key_path(key), i),
-             "expected a table, got " + type_name(element));
-      }
-      tables.push_back(element.as_table());
-    }
-    return tables;
-  }
-
- private:
-  const Origins& origins_;
-  const toml::table& table_;
-  std::string path_;
-};
 
 // A key's place, for cross checks made after reading.
 struct Place {
@@ -472,52 +88,185 @@ std::string read_material_reference(const TableReader& reader, std::string_view 
   return name;
 }
 
-SimulationSettings read_simulation(const Origins& origins, const toml::table& table) {
-  const TableReader reader(origins, table, "simulation",
-                           {"duration_s", "time_step_s", "rayleigh_fraction", "gravity_m_s2",
-                            "thermal_every", "neighbor_skin_m", "threads", "time_scale", "sleep"});
-  SimulationSettings simulation;
-  simulation.duration_s = reader.number("duration_s", simulation.duration_s, kPositive);
-  simulation.time_step_s = reader.number("time_step_s", simulation.time_step_s, kNonNegative);
-  simulation.rayleigh_fraction =
-      reader.number("rayleigh_fraction", simulation.rayleigh_fraction, {0.0, false, 1.0, true});
-  simulation.gravity_m_s2 = reader.vec3("gravity_m_s2", simulation.gravity_m_s2);
-  simulation.thermal_every =
-      static_cast<int>(reader.integer("thermal_every", simulation.thermal_every, 0, kIntMax));
-  simulation.neighbor_skin_m =
-      reader.number("neighbor_skin_m", simulation.neighbor_skin_m, kNonNegative);
-  simulation.threads =
-      static_cast<int>(reader.integer("threads", simulation.threads, 0, kMaxThreads));
-  simulation.time_scale =
-      reader.number("time_scale", simulation.time_scale, {1.0, true, 1.0e4, true});
+// [simulation.sleep]
+const std::vector<Key<SleepSettings>>& sleep_keys() {
+  static const std::vector<Key<SleepSettings>> keys = {
+      {.name = "enabled",
+       .unit = "–",
+       .field = &SleepSettings::enabled,
+       .default_value = "`true` (with the table)",
+       .meaning = "`false` keeps the thresholds but sleeps nothing."},
+      {.name = "speed_m_s",
+       .unit = "m/s",
+       .field = &SleepSettings::speed_m_s,
+       .bounds = kPositive,
+       .meaning = "At rest: centre speed and surface speed ω r below this ..."},
+      {.name = "acceleration_m_s2",
+       .unit = "m/s²",
+       .field = &SleepSettings::acceleration_m_s2,
+       .bounds = kPositive,
+       .meaning = "... and unbalanced force / mass below this ..."},
+      {.name = "rest_time_s",
+       .unit = "s",
+       .field = &SleepSettings::rest_time_s,
+       .bounds = kPositive,
+       .meaning = "... for this long."},
+      {.name = "wake_speed_m_s",
+       .unit = "m/s",
+       .field = &SleepSettings::wake_speed_m_s,
+       .bounds = kPositive,
+       .meaning = "A neighbour moving faster than this wakes a sleeper."},
+      {.name = "tool_margin_m",
+       .unit = "m",
+       .field = &SleepSettings::tool_margin_m,
+       .bounds = kNonNegative,
+       .meaning = "Nothing sleeps within the tool's bounding cylinder widened by this."},
+  };
+  return keys;
+}
+
+// [simulation.sleep], when the table is given.
+void read_sleep(const TableReader& reader, SimulationSettings& simulation) {
   if (const toml::table* sleep = reader.subtable("sleep")) {
-    const TableReader s(origins, *sleep, "simulation.sleep",
-                        {"enabled", "speed_m_s", "acceleration_m_s2", "rest_time_s",
-                         "wake_speed_m_s", "tool_margin_m"});
-    SleepSettings& z = simulation.sleep;
-    z.enabled = s.boolean("enabled", true);  // the table asks for it
-    z.speed_m_s = s.number("speed_m_s", z.speed_m_s, kPositive);
-    z.acceleration_m_s2 = s.number("acceleration_m_s2", z.acceleration_m_s2, kPositive);
-    z.rest_time_s = s.number("rest_time_s", z.rest_time_s, kPositive);
-    z.wake_speed_m_s = s.number("wake_speed_m_s", z.wake_speed_m_s, kPositive);
-    z.tool_margin_m = s.number("tool_margin_m", z.tool_margin_m, kNonNegative);
+    const auto& keys = sleep_keys();
+    const TableReader sleep_reader(reader.origins(), *sleep, "simulation.sleep", key_names(keys));
+    simulation.sleep.enabled = true;  // the table asks for it
+    read_keys(sleep_reader, keys, simulation.sleep);
   }
+}
+
+// A drilling run lasts as long as the drilling: no duration_s.
+void write_duration(const KeyWriter& writer, const SimulationSettings& simulation) {
+  if (!writer.has_tool)
+    writer.line("duration_s", format_number(simulation.duration_s));
+}
+
+// [simulation]
+const std::vector<Key<SimulationSettings>>& simulation_keys() {
+  static const std::vector<Key<SimulationSettings>> keys = {
+      {.name = "duration_s",
+       .unit = "s",
+       .field = &SimulationSettings::duration_s,
+       .bounds = kPositive,
+       .write = write_duration,
+       .meaning = "Simulated (physical) time of a run without a `[tool]` (a drilling run lasts "
+                  "as long as the drilling: an error there)."},
+      {.name = "time_step_s",
+       .unit = "s",
+       .field = &SimulationSettings::time_step_s,
+       .bounds = kNonNegative,
+       .meaning = "Mechanical time step. `0` means `rayleigh_fraction` × the Rayleigh time of "
+                  "the smallest particle."},
+      {.name = "rayleigh_fraction",
+       .unit = "1",
+       .field = &SimulationSettings::rayleigh_fraction,
+       .bounds = {0.0, false, 1.0, true},
+       .meaning = "Fraction of the Rayleigh time used as the step when `time_step_s = 0`."},
+      {.name = "gravity_m_s2",
+       .unit = "m/s²",
+       .field = &SimulationSettings::gravity_m_s2,
+       .meaning = "Gravity vector."},
+      {.name = "thermal_every",
+       .unit = "steps",
+       .field = &SimulationSettings::thermal_every,
+       .meaning = "Mechanical steps per thermal update. `0` means derived at every update from "
+                  "the thermal stability bound: N dt <= 0.01 min(m c / sum H), clamped to [1, "
+                  "1000] (docs/model.md, \"Sub-cycling\")."},
+      {.name = "neighbor_skin_m",
+       .unit = "m",
+       .field = &SimulationSettings::neighbor_skin_m,
+       .bounds = kNonNegative,
+       .meaning = "Verlet skin of the neighbour list. `0` means 0.4 × the smallest radius."},
+      {.name = "threads",
+       .unit = "1",
+       .field = &SimulationSettings::threads,
+       .integers = {.min = 0, .max = kMaxThreads},
+       .meaning = "OpenMP threads. `0` means the OpenMP default. The CLI's `--threads` takes "
+                  "precedence."},
+      {.name = "time_scale",
+       .unit = "1",
+       .field = &SimulationSettings::time_scale,
+       .bounds = {1.0, true, 1.0e4, true},
+       .meaning =
+           "Time scaling S (DESIGN.md 1.6): the drilling's rpm and feed × S, every heat "
+           "capacity (particles, walls' contacts, the rod) / S, the heat source P = M ω / S, "
+           "prescribed torque times / S; the thermal history is compressed by S while the flow "
+           "stays quasi-static. Every output (CSV times, intervals, energies, `stop_at_s`) is in "
+           "physical time. `1` is off. A drilling run reports the flow at the tool in "
+           "`summary.json` (`flow_at_tool`: flight speed in the simulation, the inertial number "
+           "I = (v_tip / 10 d) d / sqrt(p / ρ) with p the soil's weight above the final depth) "
+           "and warns when I > 0.05, where the μ(I) rheology's friction has risen noticeably and "
+           "the result depends on S."},
+      {.name = "sleep",
+       .unit = "table",
+       .read = read_sleep,
+       .default_value = "none",
+       .allowed = "see below",
+       .meaning = "Sleeping particles: `[simulation.sleep]`."},
+  };
+  return keys;
+}
+
+SimulationSettings read_simulation(const Origins& origins, const toml::table& table) {
+  const auto& keys = simulation_keys();
+  const TableReader reader(origins, table, "simulation", key_names(keys));
+  SimulationSettings simulation;
+  read_keys(reader, keys, simulation);
   return simulation;
 }
 
+// Left out of the hashed text: it shapes no result.
+void write_progress_every(const KeyWriter& writer, const OutputSettings& output) {
+  if (writer.with_pacing)
+    writer.line("progress_every_wall_s", format_number(output.progress_every_wall_s));
+}
+
+// [output]
+const std::vector<Key<OutputSettings>>& output_keys() {
+  static const std::vector<Key<OutputSettings>> keys = {
+      {.name = "timeseries_every_s",
+       .unit = "s",
+       .field = &OutputSettings::timeseries_every_s,
+       .bounds = kPositive,
+       .meaning = "Interval between rows of `timeseries.csv` and the drilling CSVs."},
+      {.name = "snapshot_every_s",
+       .unit = "s",
+       .field = &OutputSettings::snapshot_every_s,
+       .bounds = kNonNegative,
+       .meaning = "Interval between VTU snapshots. `0` means only the final state."},
+      {.name = "checkpoint_every_wall_s",
+       .unit = "s (wall clock)",
+       .field = &OutputSettings::checkpoint_every_wall_s,
+       .bounds = kNonNegative,
+       .meaning =
+           "Interval of wall-clock time between checkpoints of the run "
+           "(`RUN_DIR/checkpoint.ckpt`, replaced atomically); one is also written at a clean "
+           "stop (SIGINT, SIGTERM) and at a drilling run's last heat update before its feed ends "
+           "(none after it, unless the run dwells). `0`: only those. `cryodrill resume RUN_DIR` "
+           "continues from it; `cryodrill resume --depth-mm D RUN_DIR` drills a finished or "
+           "stopped run on to `D` (below)."},
+      {.name = "progress_every_wall_s",
+       .unit = "s (wall clock)",
+       .field = &OutputSettings::progress_every_wall_s,
+       .bounds = kNonNegative,
+       .write = write_progress_every,
+       .meaning =
+           "A progress line at least this often in wall-clock time, besides one at each 5 % of "
+           "the run: on stderr when it is not a terminal (a terminal gets one line rewritten in "
+           "place twice a second instead), and always appended to `RUN_DIR/progress.txt` and "
+           "kept, with where the run stands, in `RUN_DIR/status.json` (what `cryodrill status "
+           "RUN_DIR` reads). `0`: only at each 5 %. It shapes no result: it is left out of the "
+           "settings hashes, so changing it neither refuses a checkpoint nor prepares a cached "
+           "sample again."},
+  };
+  return keys;
+}
+
 OutputSettings read_output(const Origins& origins, const toml::table& table) {
-  const TableReader reader(origins, table, "output",
-                           {"timeseries_every_s", "snapshot_every_s", "checkpoint_every_wall_s",
-                            "progress_every_wall_s"});
+  const auto& keys = output_keys();
+  const TableReader reader(origins, table, "output", key_names(keys));
   OutputSettings output;
-  output.timeseries_every_s =
-      reader.number("timeseries_every_s", output.timeseries_every_s, kPositive);
-  output.snapshot_every_s =
-      reader.number("snapshot_every_s", output.snapshot_every_s, kNonNegative);
-  output.checkpoint_every_wall_s =
-      reader.number("checkpoint_every_wall_s", output.checkpoint_every_wall_s, kNonNegative);
-  output.progress_every_wall_s =
-      reader.number("progress_every_wall_s", output.progress_every_wall_s, kNonNegative);
+  read_keys(reader, keys, output);
   return output;
 }
 
@@ -552,45 +301,159 @@ std::vector<std::pair<double, double>> read_heat_capacity_table(const Origins& o
   return table_k;
 }
 
-MaterialSettings read_material(const Origins& origins, const toml::table& table,
-                               const std::string& path) {
-  const TableReader reader(
-      origins, table, path,
-      {"name", "density_kg_m3", "shear_modulus_pa", "poisson_ratio", "conductivity_w_mk",
-       "conduction_shear_modulus_pa", "heat_capacity_j_kgk", "heat_capacity_table"});
-  MaterialSettings material;
+void read_material_name(const TableReader& reader, MaterialSettings& material) {
   material.name = reader.required_string("name");
   check_material_name(reader, "name", material.name);
-  material.density_kg_m3 = reader.number("density_kg_m3", material.density_kg_m3, kPositive);
-  material.shear_modulus_pa =
-      reader.number("shear_modulus_pa", material.shear_modulus_pa, kPositive);
-  material.poisson_ratio =
-      reader.number("poisson_ratio", material.poisson_ratio, {-1.0, false, 0.5, false});
-  material.conductivity_w_mk =
-      reader.number("conductivity_w_mk", material.conductivity_w_mk, kNonNegative);
-  material.conduction_shear_modulus_pa =
-      reader.number("conduction_shear_modulus_pa", material.conduction_shear_modulus_pa, kPositive);
+}
 
-  // Either a constant heat capacity or a table c(T), not both.
-  if (const toml::node* heat_table = reader.find("heat_capacity_table")) {
-    if (reader.find("heat_capacity_j_kgk") != nullptr) {
-      fail(origins.where(*heat_table), reader.key_path("heat_capacity_table"),
-           "give heat_capacity_j_kgk or heat_capacity_table, not both");
-    }
-    material.heat_capacity_table_k =
-        read_heat_capacity_table(origins, *heat_table, reader.key_path("heat_capacity_table"));
-  } else {
-    material.heat_capacity_j_kgk =
-        reader.number("heat_capacity_j_kgk", material.heat_capacity_j_kgk, kPositive);
+void write_material_name(const KeyWriter& writer, const MaterialSettings& material) {
+  writer.line("name", quote(material.name));
+}
+
+// Written only when set, so that the hashes of the scenarios without it stay.
+void write_conduction_shear_modulus(const KeyWriter& writer, const MaterialSettings& material) {
+  if (material.conduction_shear_modulus_pa > 0.0)
+    writer.line("conduction_shear_modulus_pa", format_number(material.conduction_shear_modulus_pa));
+}
+
+// Either a constant heat capacity or a table c(T), not both.
+void write_heat_capacity(const KeyWriter& writer, const MaterialSettings& material) {
+  if (material.heat_capacity_table_k.empty())
+    writer.line("heat_capacity_j_kgk", format_number(material.heat_capacity_j_kgk));
+}
+
+void read_heat_capacity_rows(const TableReader& reader, MaterialSettings& material) {
+  const toml::node* rows = reader.find("heat_capacity_table");
+  if (rows == nullptr)
+    return;
+  if (reader.find("heat_capacity_j_kgk") != nullptr) {
+    fail(reader.origins().where(*rows), reader.key_path("heat_capacity_table"),
+         "give heat_capacity_j_kgk or heat_capacity_table, not both");
   }
+  material.heat_capacity_table_k =
+      read_heat_capacity_table(reader.origins(), *rows, reader.key_path("heat_capacity_table"));
+}
+
+void write_heat_capacity_rows(const KeyWriter& writer, const MaterialSettings& material) {
+  if (material.heat_capacity_table_k.empty())
+    return;
+  std::string rows;
+  for (const auto& [temperature_k, heat_capacity] : material.heat_capacity_table_k) {
+    if (!rows.empty())
+      rows += ", ";
+    rows += format_vec2(kelvin_to_celsius(temperature_k), heat_capacity);
+  }
+  writer.line("heat_capacity_table", "[" + rows + "]");
+}
+
+// [[material]]
+const std::vector<Key<MaterialSettings>>& material_keys() {
+  static const std::vector<Key<MaterialSettings>> keys = {
+      {.name = "name",
+       .unit = "–",
+       .read = read_material_name,
+       .write = write_material_name,
+       .default_value = "*required*",
+       .allowed = "non-empty; no commas, quotes or whitespace; unique",
+       .meaning = "Used by interactions, walls, particle sources and the `material` column of "
+                  "particle CSVs."},
+      {.name = "density_kg_m3",
+       .unit = "kg/m³",
+       .field = &MaterialSettings::density_kg_m3,
+       .bounds = kPositive,
+       .meaning = "Solid density."},
+      {.name = "shear_modulus_pa",
+       .unit = "Pa",
+       .field = &MaterialSettings::shear_modulus_pa,
+       .bounds = kPositive,
+       .meaning = "Shear modulus G. The Young's modulus is E = 2G(1 + ν)."},
+      {.name = "poisson_ratio",
+       .unit = "1",
+       .field = &MaterialSettings::poisson_ratio,
+       .bounds = {-1.0, false, 0.5, false},
+       .meaning = "Poisson's ratio ν."},
+      {.name = "conductivity_w_mk",
+       .unit = "W/(m·K)",
+       .field = &MaterialSettings::conductivity_w_mk,
+       .bounds = kNonNegative,
+       .meaning = "Thermal conductivity of the solid."},
+      {.name = "conduction_shear_modulus_pa",
+       .unit = "Pa",
+       .field = &MaterialSettings::conduction_shear_modulus_pa,
+       .bounds = kPositive,
+       .write = write_conduction_shear_modulus,
+       .default_value = "absent (`shear_modulus_pa`)",
+       .meaning = "The shear modulus contacts conduct at: each contact's conductance takes the "
+                  "Hertz radius it would have under its force at this modulus, so a material "
+                  "softened for a longer step keeps the stiff one's ETC (docs/model.md). Not "
+                  "part of the sample's cache key; written to the resolved TOML only when "
+                  "given."},
+      {.name = "heat_capacity_j_kgk",
+       .unit = "J/(kg·K)",
+       .field = &MaterialSettings::heat_capacity_j_kgk,
+       .bounds = kPositive,
+       .write = write_heat_capacity,
+       .meaning = "Constant specific heat. Give this or `heat_capacity_table`, not both."},
+      {.name = "heat_capacity_table",
+       .unit = "[°C, J/(kg·K)]",
+       .read = read_heat_capacity_rows,
+       .write = write_heat_capacity_rows,
+       .default_value = "none",
+       .allowed = "see below",
+       .meaning = "Specific heat c(T) as rows `[[T_c, c], ...]`."},
+  };
+  return keys;
+}
+
+MaterialSettings read_material(const Origins& origins, const toml::table& table,
+                               const std::string& path) {
+  const auto& keys = material_keys();
+  const TableReader reader(origins, table, path, key_names(keys));
+  MaterialSettings material;
+  read_keys(reader, keys, material);
   return material;
+}
+
+void write_interaction_materials(const KeyWriter& writer, const InteractionSettings& interaction) {
+  writer.line("materials", fmt::format("[{}, {}]", quote(interaction.material_a),
+                                       quote(interaction.material_b)));
+}
+
+// [[interaction]]
+const std::vector<Key<InteractionSettings>>& interaction_keys() {
+  static const std::vector<Key<InteractionSettings>> keys = {
+      // Read by read_interaction, which knows the declared materials.
+      {.name = "materials",
+       .unit = "–",
+       .write = write_interaction_materials,
+       .default_value = "*required*",
+       .allowed = "2 names of declared materials (the same name twice for a self pair)",
+       .meaning = "The pair."},
+      {.name = "friction",
+       .unit = "1",
+       .field = &InteractionSettings::friction,
+       .bounds = kNonNegative,
+       .meaning = "Coulomb sliding friction coefficient μ."},
+      {.name = "restitution",
+       .unit = "1",
+       .field = &InteractionSettings::restitution,
+       .bounds = {0.0, false, 1.0, true},
+       .meaning = "Normal coefficient of restitution. It sets the viscous damping of the Hertz "
+                  "contact."},
+      {.name = "rolling_friction",
+       .unit = "1",
+       .field = &InteractionSettings::rolling_friction,
+       .bounds = kNonNegative,
+       .meaning = "Coefficient μ_r of the constant directional rolling-resistance torque."},
+  };
+  return keys;
 }
 
 InteractionSettings read_interaction(const Origins& origins, const toml::table& table,
                                      const std::string& path,
                                      const std::vector<MaterialSettings>& materials) {
-  const TableReader reader(origins, table, path,
-                           {"materials", "friction", "restitution", "rolling_friction"});
+  const auto& keys = interaction_keys();
+  const TableReader reader(origins, table, path, key_names(keys));
   InteractionSettings interaction;
 
   // materials = ["a", "b"], both declared.
@@ -610,12 +473,7 @@ InteractionSettings read_interaction(const Origins& origins, const toml::table& 
   }
   interaction.material_a = pair[0];
   interaction.material_b = pair[1];
-
-  interaction.friction = reader.number("friction", interaction.friction, kNonNegative);
-  interaction.restitution =
-      reader.number("restitution", interaction.restitution, {0.0, false, 1.0, true});
-  interaction.rolling_friction =
-      reader.number("rolling_friction", interaction.rolling_friction, kNonNegative);
+  read_keys(reader, keys, interaction);
   return interaction;
 }
 
@@ -1082,6 +940,8 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
 
 // A rod temperature: a constant (`constant_key`, degrees C) or a profile
 // (`profile_key` = [[height_m, temperature_c], ...]), returned in K.
+// A rod temperature given as a constant (°C) or as a profile against height:
+// read, and written back in the form it was given.
 TemperatureProfile read_rod_temperature(const TableReader& reader, std::string_view constant_key,
                                         std::string_view profile_key, double default_c) {
   TemperatureProfile profile;
@@ -1099,165 +959,571 @@ TemperatureProfile read_rod_temperature(const TableReader& reader, std::string_v
   return profile;
 }
 
-// [tool.rod]: the drill string's 1-D heat model.
-ToolRodSettings read_rod(const Origins& origins, const toml::table& table) {
-  const TableReader reader(
-      origins, table, "tool.rod",
-      {"element_count", "element_length_m", "outer_diameter_m", "wall_thickness_m",
-       "conductivity_w_mk", "heat_capacity_j_kgk", "density_kg_m3", "environment",
-       "convection_w_m2k", "emissivity", "ambient_temperature_c", "ambient_profile",
-       "initial_temperature_c", "initial_profile"});
-  ToolRodSettings rod;
-  rod.element_count =
-      static_cast<int>(reader.integer("element_count", rod.element_count, 1, 1000000));
-  rod.element_length_m = reader.number("element_length_m", rod.element_length_m, kPositive);
-  rod.outer_diameter_m = reader.number("outer_diameter_m", rod.outer_diameter_m, kPositive);
+std::string format_profile(const TemperatureProfile& profile) {
+  std::string rows;
+  for (const TemperatureProfile::Point& point : profile.points) {
+    if (!rows.empty())
+      rows += ", ";
+    rows += format_vec2(point.height_m, kelvin_to_celsius(point.temperature_k));
+  }
+  return "[" + rows + "]";
+}
+
+void write_rod_temperature(const KeyWriter& writer, std::string_view constant_key,
+                           std::string_view profile_key, const TemperatureProfile& profile) {
+  if (profile.points.size() == 1)
+    writer.line(constant_key, format_number(kelvin_to_celsius(profile.points[0].temperature_k)));
+  else
+    writer.line(profile_key, format_profile(profile));
+}
+
+void read_ambient(const TableReader& reader, ToolRodSettings& rod) {
+  rod.ambient_temperature =
+      read_rod_temperature(reader, "ambient_temperature_c", "ambient_profile", 20.0);
+}
+void write_ambient(const KeyWriter& writer, const ToolRodSettings& rod) {
+  write_rod_temperature(writer, "ambient_temperature_c", "ambient_profile",
+                        rod.ambient_temperature);
+}
+void read_initial(const TableReader& reader, ToolRodSettings& rod) {
+  rod.initial_temperature =
+      read_rod_temperature(reader, "initial_temperature_c", "initial_profile", 20.0);
+}
+void write_initial(const KeyWriter& writer, const ToolRodSettings& rod) {
+  write_rod_temperature(writer, "initial_temperature_c", "initial_profile",
+                        rod.initial_temperature);
+}
+
+// Within half the outer diameter, read before it.
+void read_wall_thickness(const TableReader& reader, ToolRodSettings& rod) {
   rod.wall_thickness_m = reader.number("wall_thickness_m", rod.wall_thickness_m,
                                        {0.0, false, 0.5 * rod.outer_diameter_m, true});
-  rod.conductivity_w_mk = reader.number("conductivity_w_mk", rod.conductivity_w_mk, kPositive);
-  rod.heat_capacity_j_kgk =
-      reader.number("heat_capacity_j_kgk", rod.heat_capacity_j_kgk, kPositive);
-  rod.density_kg_m3 = reader.number("density_kg_m3", rod.density_kg_m3, kPositive);
+}
+void write_wall_thickness(const KeyWriter& writer, const ToolRodSettings& rod) {
+  writer.line("wall_thickness_m", format_number(rod.wall_thickness_m));
+}
+
+void read_environment(const TableReader& reader, ToolRodSettings& rod) {
   if (reader.find("environment") != nullptr)
     rod.environment =
         reader.required_choice("environment", {"convection", "radiation"}) == "radiation"
             ? RodEnvironment::kRadiation
             : RodEnvironment::kConvection;
-  rod.convection_w_m2k = reader.number("convection_w_m2k", rod.convection_w_m2k, kNonNegative);
-  rod.emissivity = reader.number("emissivity", rod.emissivity, {0.0, true, 1.0, true});
-  rod.ambient_temperature =
-      read_rod_temperature(reader, "ambient_temperature_c", "ambient_profile", 20.0);
-  rod.initial_temperature =
-      read_rod_temperature(reader, "initial_temperature_c", "initial_profile", 20.0);
+}
+void write_environment(const KeyWriter& writer, const ToolRodSettings& rod) {
+  writer.line("environment",
+              quote(rod.environment == RodEnvironment::kRadiation ? "radiation" : "convection"));
+}
+
+// [tool.rod]: the drill string's 1-D heat model.
+const std::vector<Key<ToolRodSettings>>& rod_keys() {
+  static const std::vector<Key<ToolRodSettings>> keys = {
+      {.name = "element_count",
+       .unit = "1",
+       .field = &ToolRodSettings::element_count,
+       .integers = {.min = 1, .max = 1000000},
+       .meaning = "Elements of the 1-D rod (paper sec. 4.1: 200)."},
+      {.name = "element_length_m",
+       .unit = "m",
+       .field = &ToolRodSettings::element_length_m,
+       .bounds = kPositive,
+       .meaning = "Element length (paper sec. 4.1: 5 mm)."},
+      {.name = "outer_diameter_m",
+       .unit = "m",
+       .field = &ToolRodSettings::outer_diameter_m,
+       .bounds = kPositive,
+       .meaning = "Sets the exchange area π D L; the default is the envelope (paper sec. 3)."},
+      {.name = "wall_thickness_m",
+       .unit = "m",
+       .read = read_wall_thickness,
+       .write = write_wall_thickness,
+       .default_value = "`0.0025`",
+       .allowed = "(0, D/2]",
+       .meaning = "Pipe wall; sets the conducting section (paper: 2–3 mm)."},
+      {.name = "conductivity_w_mk",
+       .unit = "W/(m·K)",
+       .field = &ToolRodSettings::conductivity_w_mk,
+       .bounds = kPositive,
+       .meaning = "Tool steel (paper Table 3)."},
+      {.name = "heat_capacity_j_kgk",
+       .unit = "J/(kg·K)",
+       .field = &ToolRodSettings::heat_capacity_j_kgk,
+       .bounds = kPositive,
+       .meaning = "Specific heat of the tool steel (paper Table 3)."},
+      {.name = "density_kg_m3",
+       .unit = "kg/m³",
+       .field = &ToolRodSettings::density_kg_m3,
+       .bounds = kPositive,
+       .meaning = "Density of the tool steel (paper Table 3)."},
+      {.name = "environment",
+       .unit = "–",
+       .read = read_environment,
+       .write = write_environment,
+       .default_value = "`\"convection\"`",
+       .allowed = "`\"convection\"`, `\"radiation\"`",
+       .meaning = "In air, h (T_amb − T); in vacuum, ε σ (T_amb⁴ − T⁴)."},
+      {.name = "convection_w_m2k",
+       .unit = "W/(m²·K)",
+       .field = &ToolRodSettings::convection_w_m2k,
+       .bounds = kNonNegative,
+       .meaning = "h (DESIGN.md 1.3)."},
+      {.name = "emissivity",
+       .unit = "1",
+       .field = &ToolRodSettings::emissivity,
+       .bounds = {0.0, true, 1.0, true},
+       .meaning = "ε (paper sec. 5.1)."},
+      {.name = "ambient_temperature_c",
+       .unit = "°C",
+       .read = read_ambient,
+       .write = write_ambient,
+       .default_value = "`20.0`",
+       .allowed = "> -273.15",
+       .meaning = "Uniform ambient temperature."},
+      {.name = "ambient_profile",
+       .unit = "[m, °C]",
+       .default_value = "none",
+       .allowed = ">= 2 rows, heights ascending",
+       .meaning = "Ambient temperature against world height z, linear, held beyond its ends. "
+                  "Not with `ambient_temperature_c`."},
+      {.name = "initial_temperature_c",
+       .unit = "°C",
+       .read = read_initial,
+       .write = write_initial,
+       .default_value = "`20.0`",
+       .allowed = "> -273.15",
+       .meaning = "Uniform initial tool temperature."},
+      {.name = "initial_profile",
+       .unit = "[m, °C]",
+       .default_value = "none",
+       .allowed = "as `ambient_profile`",
+       .meaning = "Initial tool temperature against world height at the start pose."},
+  };
+  return keys;
+}
+
+ToolRodSettings read_rod(const Origins& origins, const toml::table& table) {
+  const auto& keys = rod_keys();
+  const TableReader reader(origins, table, "tool.rod", key_names(keys));
+  ToolRodSettings rod;
+  read_keys(reader, keys, rod);
   return rod;
 }
 
-// [tool.auger]: the built-in mesh; cross checks (pipe inside the envelope,
-// pitch above the flight thickness, teeth that fit) by validate(AugerSettings).
-AugerSettings read_auger(const Origins& origins, const toml::table& table) {
-  const TableReader reader(
-      origins, table, "tool.auger",
-      {"envelope_diameter_m", "pipe_outer_diameter_m", "pipe_inner_diameter_m", "flight_starts",
-       "flight_pitch_m", "flight_thickness_m", "flight_length_m", "sampling_length_m",
-       "meshed_length_m", "bit_length_m", "tooth_count", "tooth_height_m", "tooth_width_m",
-       "tooth_inner_radius_m", "segments_per_turn"});
-  AugerSettings a;
-  const auto length = [&](std::string_view key, double& field) {
-    field = reader.number(key, field, kPositive);
+// [tool.auger]: the built-in mesh (docs/tool.md, "The built-in auger").
+const std::vector<Key<AugerSettings>>& auger_keys() {
+  static const std::vector<Key<AugerSettings>> keys = {
+      {.name = "envelope_diameter_m",
+       .unit = "m",
+       .field = &AugerSettings::envelope_diameter_m,
+       .bounds = kPositive,
+       .meaning = "Outer diameter of the flights and the bit (paper: 20 mm)."},
+      {.name = "pipe_outer_diameter_m",
+       .unit = "m",
+       .field = &AugerSettings::pipe_outer_diameter_m,
+       .bounds = kPositive,
+       .meaning = "Pipe outer diameter."},
+      {.name = "pipe_inner_diameter_m",
+       .unit = "m",
+       .field = &AugerSettings::pipe_inner_diameter_m,
+       .bounds = kPositive,
+       .meaning = "The bore; the default wall is 2 mm (paper: 2–3 mm)."},
+      {.name = "flight_starts",
+       .unit = "1",
+       .field = &AugerSettings::flight_starts,
+       .integers = {.min = 1, .max = 64},
+       .meaning = "Number of helices (1: single start; 2: two flights half a turn apart)."},
+      {.name = "flight_pitch_m",
+       .unit = "m",
+       .field = &AugerSettings::flight_pitch_m,
+       .bounds = kPositive,
+       .meaning = "Axial distance between neighbouring flights; one flight advances starts × "
+                  "pitch per turn."},
+      {.name = "flight_thickness_m",
+       .unit = "m",
+       .field = &AugerSettings::flight_thickness_m,
+       .bounds = kPositive,
+       .meaning = "Axial thickness of a flight."},
+      {.name = "flight_length_m",
+       .unit = "m",
+       .field = &AugerSettings::flight_length_m,
+       .bounds = kPositive,
+       .meaning = "Axial extent of the flights from the bit's top face."},
+      {.name = "sampling_length_m",
+       .unit = "m",
+       .field = &AugerSettings::sampling_length_m,
+       .bounds = kPositive,
+       .meaning = "The flights nearest the bit that hold the sample (paper: 33.5 mm): the "
+                  "sampled region (DESIGN.md 1.7); not meshed differently."},
+      {.name = "meshed_length_m",
+       .unit = "m",
+       .field = &AugerSettings::meshed_length_m,
+       .bounds = kPositive,
+       .meaning = "Tip to the top of the mesh (paper: about 150 mm shown)."},
+      {.name = "bit_length_m",
+       .unit = "m",
+       .field = &AugerSettings::bit_length_m,
+       .bounds = kPositive,
+       .meaning = "The bit: a solid cylinder of the envelope diameter."},
+      {.name = "tooth_count",
+       .unit = "1",
+       .field = &AugerSettings::tooth_count,
+       .integers = {.min = 0, .max = 64},
+       .meaning = "Cutting teeth below the bit (0: the bit's face is the tip)."},
+      {.name = "tooth_height_m",
+       .unit = "m",
+       .field = &AugerSettings::tooth_height_m,
+       .bounds = kPositive,
+       .meaning = "Height of the teeth; their cutting edges are the tip, z = 0."},
+      {.name = "tooth_width_m",
+       .unit = "m",
+       .field = &AugerSettings::tooth_width_m,
+       .bounds = kPositive,
+       .meaning = "Tangential width of a tooth at the bit."},
+      {.name = "tooth_inner_radius_m",
+       .unit = "m",
+       .field = &AugerSettings::tooth_inner_radius_m,
+       .bounds = kPositive,
+       .meaning = "The teeth run radially from here to the envelope."},
+      {.name = "segments_per_turn",
+       .unit = "1",
+       .field = &AugerSettings::segments_per_turn,
+       .integers = {.min = 8, .max = 4096},
+       .meaning = "Facets per turn of every circle; axial rings as far apart as a pipe facet "
+                  "is wide."},
   };
-  length("envelope_diameter_m", a.envelope_diameter_m);
-  length("pipe_outer_diameter_m", a.pipe_outer_diameter_m);
-  length("pipe_inner_diameter_m", a.pipe_inner_diameter_m);
-  a.flight_starts = static_cast<int>(reader.integer("flight_starts", a.flight_starts, 1, 64));
-  length("flight_pitch_m", a.flight_pitch_m);
-  length("flight_thickness_m", a.flight_thickness_m);
-  length("flight_length_m", a.flight_length_m);
-  length("sampling_length_m", a.sampling_length_m);
-  length("meshed_length_m", a.meshed_length_m);
-  length("bit_length_m", a.bit_length_m);
-  a.tooth_count = static_cast<int>(reader.integer("tooth_count", a.tooth_count, 0, 64));
-  length("tooth_height_m", a.tooth_height_m);
-  length("tooth_width_m", a.tooth_width_m);
-  length("tooth_inner_radius_m", a.tooth_inner_radius_m);
-  a.segments_per_turn =
-      static_cast<int>(reader.integer("segments_per_turn", a.segments_per_turn, 8, 4096));
+  return keys;
+}
+
+// Cross checks (pipe inside the envelope, pitch above the flight thickness,
+// teeth that fit) by validate(AugerSettings).
+AugerSettings read_auger(const Origins& origins, const toml::table& table) {
+  const auto& keys = auger_keys();
+  const TableReader reader(origins, table, "tool.auger", key_names(keys));
+  AugerSettings auger;
+  read_keys(reader, keys, auger);
   try {
-    validate(a);
+    validate(auger);
   } catch (const MeshError& error) {
     std::string_view what = error.what();  // "auger: flight_pitch_m (...) must ..."
     if (what.starts_with("auger: "))
       what.remove_prefix(7);
     fail(reader.where(), "tool.auger", std::string(what));
   }
-  return a;
+  return auger;
 }
 
-// [drilling] into tool.drive (SI), with the prescribed torque history read
-// from its CSV file.
-void read_drilling(const Origins& origins, const toml::table& table,
-                   const std::filesystem::path& base_dir, ToolSettings& tool) {
-  const TableReader reader(
-      origins, table, "drilling",
-      {"rotation_rpm", "clockwise_seen_from_above", "feed_mm_min", "start_tip_height_m",
-       "start_clearance_m", "depth_mm", "final_tip_height_m", "keep_going_s", "axis_m", "torque_nm",
-       "torque_csv", "surface_margin_m", "stop_at_s", "domain_below_bit_m"});
-  DrillingSettings& d = tool.drive;
-  d.rotation_rpm = reader.number("rotation_rpm", d.rotation_rpm, kNonNegative);
-  d.clockwise_seen_from_above =
-      reader.boolean("clockwise_seen_from_above", d.clockwise_seen_from_above);
-  d.feed_m_s = mm_min_to_m_s(reader.number("feed_mm_min", 50.0, kPositive));
+// The [drilling] keys in the paper's units, and those that come in pairs.
+void read_feed(const TableReader& reader, ToolSettings& tool) {
+  tool.drive.feed_m_s = mm_min_to_m_s(reader.number("feed_mm_min", 50.0, kPositive));
+}
+void write_feed(const KeyWriter& writer, const ToolSettings& tool) {
+  const double feed_m_s = tool.drive.feed_m_s;
+  writer.line("feed_mm_min", format_number(file_value(feed_m_s, feed_m_s * 6e4, mm_min_to_m_s)));
+}
+
+void read_start_tip_height(const TableReader& reader, ToolSettings& tool) {
   if (reader.find("start_tip_height_m") != nullptr) {
     tool.start_tip_height_given = true;
-    d.start_tip_height_m = reader.number("start_tip_height_m", 0.0, kAnyNumber);
+    tool.drive.start_tip_height_m = reader.number("start_tip_height_m", 0.0, kAnyNumber);
   }
-  tool.start_clearance_m = reader.number("start_clearance_m", tool.start_clearance_m, kNonNegative);
-  if (const toml::node* final_tip = reader.find("final_tip_height_m")) {
-    if (reader.find("depth_mm") != nullptr)
-      fail(origins.where(*final_tip), "drilling.final_tip_height_m",
-           "give depth_mm or final_tip_height_m, not both");
-    d.final_tip_height_m = reader.number("final_tip_height_m", 0.0, kAnyNumber);
-    if (tool.start_tip_height_given && *d.final_tip_height_m > d.start_tip_height_m)
-      fail(origins.where(*final_tip), "drilling.final_tip_height_m",
-           fmt::format("must not be above start_tip_height_m ({})", d.start_tip_height_m));
-  } else {
-    d.final_depth_m = mm_to_m(reader.number("depth_mm", 100.0, kNonNegative));
-  }
-  d.keep_going_s = reader.number("keep_going_s", d.keep_going_s, kNonNegative);
-  const std::array<double, 2> axis = reader.vec2("axis_m", {d.axis_x_m, d.axis_y_m});
-  d.axis_x_m = axis[0];
-  d.axis_y_m = axis[1];
-  d.surface_margin_m = reader.number("surface_margin_m", d.surface_margin_m, kNonNegative);
-  tool.stop_at_s = reader.number("stop_at_s", tool.stop_at_s, kNonNegative);
-  d.domain_below_tip_m = reader.number("domain_below_bit_m", d.domain_below_tip_m, kNonNegative);
+}
+void write_start_tip_height(const KeyWriter& writer, const ToolSettings& tool) {
+  if (tool.start_tip_height_given)
+    writer.line("start_tip_height_m", format_number(tool.drive.start_tip_height_m));
+}
 
-  // The torque of the heat source: the DEM's, a constant or a history.
-  const toml::node* constant = reader.find("torque_nm");
+void read_depth(const TableReader& reader, ToolSettings& tool) {
+  if (reader.find("final_tip_height_m") == nullptr)  // else read_final_tip_height
+    tool.drive.final_depth_m = mm_to_m(reader.number("depth_mm", 100.0, kNonNegative));
+}
+void write_depth(const KeyWriter& writer, const ToolSettings& tool) {
+  const double depth_m = tool.drive.final_depth_m;
+  if (!tool.drive.final_tip_height_m)
+    writer.line("depth_mm", format_number(file_value(depth_m, depth_m * 1e3, mm_to_m)));
+}
+
+void read_final_tip_height(const TableReader& reader, ToolSettings& tool) {
+  const toml::node* final_tip = reader.find("final_tip_height_m");
+  if (final_tip == nullptr)
+    return;
+  const std::string where = reader.origins().where(*final_tip);
+  if (reader.find("depth_mm") != nullptr)
+    fail(where, "drilling.final_tip_height_m", "give depth_mm or final_tip_height_m, not both");
+  DrillingSettings& drive = tool.drive;
+  drive.final_tip_height_m = reader.number("final_tip_height_m", 0.0, kAnyNumber);
+  if (tool.start_tip_height_given && *drive.final_tip_height_m > drive.start_tip_height_m)
+    fail(where, "drilling.final_tip_height_m",
+         fmt::format("must not be above start_tip_height_m ({})", drive.start_tip_height_m));
+}
+void write_final_tip_height(const KeyWriter& writer, const ToolSettings& tool) {
+  if (tool.drive.final_tip_height_m)
+    writer.line("final_tip_height_m", format_number(*tool.drive.final_tip_height_m));
+}
+
+void read_axis(const TableReader& reader, ToolSettings& tool) {
+  DrillingSettings& drive = tool.drive;
+  const std::array<double, 2> axis = reader.vec2("axis_m", {drive.axis_x_m, drive.axis_y_m});
+  drive.axis_x_m = axis[0];
+  drive.axis_y_m = axis[1];
+}
+void write_axis(const KeyWriter& writer, const ToolSettings& tool) {
+  writer.line("axis_m", format_vec2(tool.drive.axis_x_m, tool.drive.axis_y_m));
+}
+
+// The torque of the heat source: the DEM's, a constant or a history
+// (torque_csv: read_drilling, which knows the scenario's folder).
+void read_torque(const TableReader& reader, ToolSettings& tool) {
+  if (reader.find("torque_nm") != nullptr) {
+    tool.drive.torque_source = TorqueSource::kConstant;
+    tool.drive.prescribed_torque_nm = reader.number("torque_nm", 0.0, kAnyNumber);
+  }
+}
+void write_torque(const KeyWriter& writer, const ToolSettings& tool) {
+  if (tool.drive.torque_source == TorqueSource::kConstant)
+    writer.line("torque_nm", format_number(tool.drive.prescribed_torque_nm));
+}
+void write_torque_csv(const KeyWriter& writer, const ToolSettings& tool) {
+  if (tool.drive.torque_source == TorqueSource::kTimeSeries)
+    writer.line("torque_csv", quote(tool.torque_csv.string()));
+}
+
+// [drilling]: into tool.drive (SI) and the tool's start and stop.
+const std::vector<Key<ToolSettings>>& drilling_keys() {
+  static const std::vector<Key<ToolSettings>> keys = {
+      {.name = "rotation_rpm",
+       .unit = "rpm",
+       .field = +[](ToolSettings& tool) -> double& { return tool.drive.rotation_rpm; },
+       .bounds = kNonNegative,
+       .meaning = "Paper Table 3."},
+      {.name = "clockwise_seen_from_above",
+       .unit = "–",
+       .field = +[](ToolSettings& tool) -> bool& { return tool.drive.clockwise_seen_from_above; },
+       .meaning = "The sense that makes the built-in flights convey the soil up."},
+      {.name = "feed_mm_min",
+       .unit = "mm/min",
+       .read = read_feed,
+       .write = write_feed,
+       .default_value = "`50.0`",
+       .allowed = "> 0",
+       .meaning = "Feed rate (paper Table 2: 50, 98.4, 58.3, 25.0)."},
+      {.name = "start_tip_height_m",
+       .unit = "m",
+       .read = read_start_tip_height,
+       .write = write_start_tip_height,
+       .default_value = "none",
+       .allowed = "a number",
+       .meaning = "World height of the tip at the start. Omitted: `start_clearance_m` above the "
+                  "highest particle within the tool's radius plus `surface_margin_m` of the "
+                  "axis."},
+      {.name = "start_clearance_m",
+       .unit = "m",
+       .field = &ToolSettings::start_clearance_m,
+       .bounds = kNonNegative,
+       .meaning = "See `start_tip_height_m`."},
+      {.name = "depth_mm",
+       .unit = "mm",
+       .read = read_depth,
+       .write = write_depth,
+       .default_value = "`100.0`",
+       .allowed = ">= 0",
+       .meaning = "How far the tip feeds below its start."},
+      {.name = "final_tip_height_m",
+       .unit = "m",
+       .read = read_final_tip_height,
+       .write = write_final_tip_height,
+       .default_value = "none",
+       .allowed = "not above the start",
+       .meaning = "Where the feed stops, as a world height, instead of `depth_mm`."},
+      {.name = "keep_going_s",
+       .unit = "s",
+       .field = +[](ToolSettings& tool) -> double& { return tool.drive.keep_going_s; },
+       .bounds = kNonNegative,
+       .meaning = "Turning on at the final depth after the feed stops."},
+      {.name = "axis_m",
+       .unit = "m",
+       .read = read_axis,
+       .write = write_axis,
+       .default_value = "`[0.0, 0.0]`",
+       .allowed = "2 numbers",
+       .meaning = "Where the tool axis crosses the xy plane."},
+      {.name = "torque_nm",
+       .unit = "N·m",
+       .read = read_torque,
+       .write = write_torque,
+       .default_value = "none",
+       .allowed = "a number",
+       .meaning = "A prescribed drilling torque for the heat source P = M ω. Omitted (and no "
+                  "`torque_csv`): M is the DEM reaction torque."},
+      {.name = "torque_csv",
+       .unit = "–",
+       .write = write_torque_csv,
+       .default_value = "none",
+       .allowed = "a file with `time_s,torque_nm`",
+       .meaning = "A prescribed torque history (run time s, N·m), times strictly increasing, "
+                  "linear between rows, held beyond its ends. Not with `torque_nm`."},
+      {.name = "surface_margin_m",
+       .unit = "m",
+       .field = +[](ToolSettings& tool) -> double& { return tool.drive.surface_margin_m; },
+       .bounds = kNonNegative,
+       .meaning = "The buried rule's reach beyond the tool radius (docs/tool.md)."},
+      {.name = "stop_at_s",
+       .unit = "s",
+       .field = &ToolSettings::stop_at_s,
+       .bounds = kNonNegative,
+       .meaning = "Stop the run at this run time (at the next heat update). `0`: at the end of "
+                  "the drilling."},
+      {.name = "domain_below_bit_m",
+       .unit = "m",
+       .field = +[](ToolSettings& tool) -> double& { return tool.drive.domain_below_tip_m; },
+       .bounds = kNonNegative,
+       .meaning = "The dynamic computational domain (paper sec. 4.1: 15 mm): only particles "
+                  "above the plane this far below the tip move; those below are frozen (they "
+                  "still conduct heat, docs/model.md). The plane follows the tip. `0`: off."},
+  };
+  return keys;
+}
+
+// [drilling], with the prescribed torque history read from its CSV file.
+void read_drilling(const Origins& origins, const toml::table& table,
+                   const std::filesystem::path& base_dir, ToolSettings& tool) {
+  const auto& keys = drilling_keys();
+  const TableReader reader(origins, table, "drilling", key_names(keys));
+  read_keys(reader, keys, tool);
+
   const toml::node* csv = reader.find("torque_csv");
-  if (constant != nullptr && csv != nullptr)
+  if (csv == nullptr)
+    return;
+  if (reader.find("torque_nm") != nullptr)
     fail(origins.where(*csv), "drilling.torque_csv", "give torque_nm or torque_csv, not both");
-  if (constant != nullptr) {
-    d.torque_source = TorqueSource::kConstant;
-    d.prescribed_torque_nm = reader.number("torque_nm", 0.0, kAnyNumber);
-  } else if (csv != nullptr) {
-    d.torque_source = TorqueSource::kTimeSeries;
-    tool.torque_csv =
-        (base_dir / to_string(origins, *csv, "drilling.torque_csv")).lexically_normal();
-    try {
-      const NumericCsv series = read_numeric_csv(tool.torque_csv);
-      const std::vector<double> times = series.values("time_s");
-      const std::vector<double> torques = series.values("torque_nm");
-      if (times.empty())
-        throw CsvError(
-            fmt::format("{}: no rows (expected time_s,torque_nm)", tool.torque_csv.string()));
-      for (std::size_t r = 0; r < times.size(); ++r) {
-        if (r > 0 && !(times[r] > times[r - 1]))
-          throw CsvError(fmt::format("{}:{}: time_s must increase strictly",
-                                     tool.torque_csv.string(), series.lines[r]));
-        d.torque_series.push_back({times[r], torques[r]});
-      }
-    } catch (const CsvError& error) {
-      fail(origins.where(*csv), "drilling.torque_csv", error.what());
+  DrillingSettings& d = tool.drive;
+  d.torque_source = TorqueSource::kTimeSeries;
+  tool.torque_csv = (base_dir / to_string(origins, *csv, "drilling.torque_csv")).lexically_normal();
+  try {
+    const NumericCsv series = read_numeric_csv(tool.torque_csv);
+    const std::vector<double> times = series.values("time_s");
+    const std::vector<double> torques = series.values("torque_nm");
+    if (times.empty())
+      throw CsvError(
+          fmt::format("{}: no rows (expected time_s,torque_nm)", tool.torque_csv.string()));
+    for (std::size_t r = 0; r < times.size(); ++r) {
+      if (r > 0 && !(times[r] > times[r - 1]))
+        throw CsvError(fmt::format("{}:{}: time_s must increase strictly", tool.torque_csv.string(),
+                                   series.lines[r]));
+      d.torque_series.push_back({times[r], torques[r]});
     }
+  } catch (const CsvError& error) {
+    fail(origins.where(*csv), "drilling.torque_csv", error.what());
   }
 }
 
-// [ice]: every key optional.
+void write_tool_material(const KeyWriter& writer, const ToolSettings& tool) {
+  writer.line("material", quote(tool.material));
+}
+void write_stl(const KeyWriter& writer, const ToolSettings& tool) {
+  if (!tool.stl.empty())
+    writer.line("stl", quote(tool.stl.string()));
+}
+void write_measurement_elements(const KeyWriter& writer, const ToolSettings& tool) {
+  std::string elements;
+  for (const std::size_t e : tool.drive.measurement_elements)
+    elements += fmt::format("{}{}", elements.empty() ? "" : ", ", e + 1);
+  writer.line("measurement_elements", "[" + elements + "]");
+}
+
+// [tool]; read_tool reads the keys that need the materials, the scenario's
+// folder or the rod.
+const std::vector<Key<ToolSettings>>& tool_keys() {
+  static const std::vector<Key<ToolSettings>> keys = {
+      {.name = "material",
+       .unit = "–",
+       .write = write_tool_material,
+       .default_value = "*required*",
+       .allowed = "a declared material",
+       .meaning = "Contact material of the mesh (Hertz–Mindlin and eq. 2 against the "
+                  "particles). Every particle material needs an `[[interaction]]` with it."},
+      {.name = "stl",
+       .unit = "–",
+       .write = write_stl,
+       .default_value = "none",
+       .allowed = "an existing, closed STL",
+       .meaning = "An STL mesh (ASCII or binary) in the tool's frame: axis +z, tip at z = 0. "
+                  "Read and checked at load (and so by `cryodrill check`): a damaged file, one "
+                  "with no triangle, or an open mesh (an edge without a triangle on each side) "
+                  "is refused. Omitted: the built-in auger of `[tool.auger]`. Not together with "
+                  "`[tool.auger]`."},
+      {.name = "stl_scale_m",
+       .unit = "m",
+       .field = &ToolSettings::stl_scale_m,
+       .bounds = kPositive,
+       .meaning = "m per STL unit (`1.0e-3` for a file in mm)."},
+      {.name = "auger",
+       .unit = "table",
+       .default_value = "the built-in auger",
+       .allowed = "see below",
+       .meaning = "The built-in auger: `[tool.auger]`."},
+      {.name = "rod",
+       .unit = "table",
+       .default_value = "the paper's rod",
+       .allowed = "see below",
+       .meaning = "The drill string's heat model: `[tool.rod]`."},
+      {.name = "measurement_elements",
+       .unit = "1",
+       .write = write_measurement_elements,
+       .default_value = "`[2, 6, 14, 21]`",
+       .allowed = "integers in [1, element_count]",
+       .meaning = "The rod elements recorded in `tool_thermal.csv` (`tmp_e2_c`, ...), counted "
+                  "from 1 at the bit as the paper does: its TMPs."},
+  };
+  return keys;
+}
+
+// [ice]: every key optional; the sublimation model's keys are IceSettings::model's.
+const std::vector<Key<IceSettings>>& ice_keys() {
+  static const std::vector<Key<IceSettings>> keys = {
+      {.name = "ice_wt_pct",
+       .unit = "% of the particle's mass",
+       .field = &IceSettings::ice_wt_pct,
+       .bounds = {0.0, true, 100.0, false},
+       .meaning = "Ice content of particles from `[particles]`."},
+      {.name = "coefficient",
+       .unit = "1",
+       .field = +[](IceSettings& ice) -> double& { return ice.model.coefficient; },
+       .bounds = {0.0, false, 1.0, true},
+       .meaning = "Sublimation coefficient α of the Hertz–Knudsen flux."},
+      {.name = "exposed_area_per_volume_m2_m3",
+       .unit = "m²/m³",
+       .field =
+           +[](IceSettings& ice) -> double& { return ice.model.exposed_area_per_volume_m2_m3; },
+       .bounds = kNonNegative,
+       .meaning = "Effective exposed ice area per particle volume (the pores' diffusion "
+                  "barrier), fitted to the paper's -100 °C figure."},
+      {.name = "ice_density_kg_m3",
+       .unit = "kg/m³",
+       .field = +[](IceSettings& ice) -> double& { return ice.model.ice_density_kg_m3; },
+       .bounds = kPositive,
+       .meaning = "For wt% ↔ vol%."},
+      {.name = "grain_density_kg_m3",
+       .unit = "kg/m³",
+       .field = +[](IceSettings& ice) -> double& { return ice.model.grain_density_kg_m3; },
+       .bounds = kPositive,
+       .meaning = "For wt% ↔ vol%."},
+      {.name = "verdict_threshold_pct",
+       .unit = "% of the ice",
+       .field = &IceSettings::verdict_threshold_pct,
+       .bounds = {0.0, false, 100.0, true},
+       .meaning = "summary.json's verdict: the ice survives while the sample and its worst "
+                  "particle lose no more than this."},
+  };
+  return keys;
+}
+
 IceSettings read_ice(const Origins& origins, const toml::table& table) {
-  const TableReader reader(origins, table, "ice",
-                           {"ice_wt_pct", "coefficient", "exposed_area_per_volume_m2_m3",
-                            "ice_density_kg_m3", "grain_density_kg_m3", "verdict_threshold_pct"});
+  const auto& keys = ice_keys();
+  const TableReader reader(origins, table, "ice", key_names(keys));
   IceSettings ice;
-  ice.ice_wt_pct = reader.number("ice_wt_pct", ice.ice_wt_pct, {0.0, true, 100.0, false});
-  SublimationSettings& m = ice.model;
-  m.coefficient = reader.number("coefficient", m.coefficient, {0.0, false, 1.0, true});
-  m.exposed_area_per_volume_m2_m3 =
-      reader.number("exposed_area_per_volume_m2_m3", m.exposed_area_per_volume_m2_m3, kNonNegative);
-  m.ice_density_kg_m3 = reader.number("ice_density_kg_m3", m.ice_density_kg_m3, kPositive);
-  m.grain_density_kg_m3 = reader.number("grain_density_kg_m3", m.grain_density_kg_m3, kPositive);
-  ice.verdict_threshold_pct =
-      reader.number("verdict_threshold_pct", ice.verdict_threshold_pct, {0.0, false, 100.0, true});
+  read_keys(reader, keys, ice);
   try {
-    validate(m);
+    validate(ice.model);
   } catch (const std::invalid_argument& error) {
     fail(reader.where(), "ice", error.what());
   }
@@ -1270,9 +1536,8 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
                        const std::vector<MaterialSettings>& materials,
                        const OutputSettings& output) {
   static const toml::table kEmptyTable;
-  const TableReader reader(
-      origins, table, "tool",
-      {"material", "stl", "stl_scale_m", "auger", "rod", "measurement_elements"});
+  const auto& keys = tool_keys();
+  const TableReader reader(origins, table, "tool", key_names(keys));
   if (drilling == nullptr)
     fail(reader.where(), "drilling", "a [tool] needs a [drilling] table (how it is driven)");
   ToolSettings tool;
@@ -1285,7 +1550,7 @@ ToolSettings read_tool(const Origins& origins, const toml::table& table,
     if (!std::filesystem::is_regular_file(tool.stl, error))
       fail(origins.where(*stl), "tool.stl", fmt::format("file not found: {}", tool.stl.string()));
   }
-  tool.stl_scale_m = reader.number("stl_scale_m", tool.stl_scale_m, kPositive);
+  read_keys(reader, keys, tool);  // stl_scale_m
   // The mesh is read here, as the particle CSV is, so that a damaged or open
   // one is refused at load (and by `cryodrill check`) with the key.
   if (const toml::node* stl = reader.find("stl")) {
@@ -1794,106 +2059,19 @@ void apply_override(toml::table& root, const std::string& text, Origins& origins
   }
 }
 
-std::string format_vec3(const Vec3& v) {
-  return fmt::format("[{}, {}, {}]", format_number(v.x), format_number(v.y), format_number(v.z));
-}
-
-std::string format_vec2(double x, double y) {
-  return fmt::format("[{}, {}]", format_number(x), format_number(y));
-}
-
-std::string format_profile(const TemperatureProfile& profile) {
-  std::string rows;
-  for (const TemperatureProfile::Point& point : profile.points) {
-    if (!rows.empty())
-      rows += ", ";
-    rows += format_vec2(point.height_m, kelvin_to_celsius(point.temperature_k));
-  }
-  return "[" + rows + "]";
-}
-
 // [tool], [tool.auger], [tool.rod] and [drilling] with every key, in the
 // file's units.
-std::string resolved_tool_toml(const ToolSettings& tool) {
-  std::string out;
-  const auto line = [&](std::string_view key, const std::string& value) {
-    out += fmt::format("{} = {}\n", key, value);
-  };
-  const DrillingSettings& d = tool.drive;
-  out += "\n[tool]\n";
-  line("material", quote(tool.material));
-  if (!tool.stl.empty())
-    line("stl", quote(tool.stl.string()));
-  line("stl_scale_m", format_number(tool.stl_scale_m));
-  std::string elements;
-  for (const std::size_t e : d.measurement_elements)
-    elements += fmt::format("{}{}", elements.empty() ? "" : ", ", e + 1);
-  line("measurement_elements", "[" + elements + "]");
-
+void write_tool(const KeyWriter& writer, const ToolSettings& tool) {
+  writer.out += "\n[tool]\n";
+  write_keys(writer, tool_keys(), tool);
   if (tool.stl.empty()) {
-    const AugerSettings& a = tool.auger;
-    out += "\n[tool.auger]\n";
-    line("envelope_diameter_m", format_number(a.envelope_diameter_m));
-    line("pipe_outer_diameter_m", format_number(a.pipe_outer_diameter_m));
-    line("pipe_inner_diameter_m", format_number(a.pipe_inner_diameter_m));
-    line("flight_starts", fmt::format("{}", a.flight_starts));
-    line("flight_pitch_m", format_number(a.flight_pitch_m));
-    line("flight_thickness_m", format_number(a.flight_thickness_m));
-    line("flight_length_m", format_number(a.flight_length_m));
-    line("sampling_length_m", format_number(a.sampling_length_m));
-    line("meshed_length_m", format_number(a.meshed_length_m));
-    line("bit_length_m", format_number(a.bit_length_m));
-    line("tooth_count", fmt::format("{}", a.tooth_count));
-    line("tooth_height_m", format_number(a.tooth_height_m));
-    line("tooth_width_m", format_number(a.tooth_width_m));
-    line("tooth_inner_radius_m", format_number(a.tooth_inner_radius_m));
-    line("segments_per_turn", fmt::format("{}", a.segments_per_turn));
+    writer.out += "\n[tool.auger]\n";
+    write_keys(writer, auger_keys(), tool.auger);
   }
-
-  const ToolRodSettings& rod = d.rod;
-  out += "\n[tool.rod]\n";
-  line("element_count", fmt::format("{}", rod.element_count));
-  line("element_length_m", format_number(rod.element_length_m));
-  line("outer_diameter_m", format_number(rod.outer_diameter_m));
-  line("wall_thickness_m", format_number(rod.wall_thickness_m));
-  line("conductivity_w_mk", format_number(rod.conductivity_w_mk));
-  line("heat_capacity_j_kgk", format_number(rod.heat_capacity_j_kgk));
-  line("density_kg_m3", format_number(rod.density_kg_m3));
-  line("environment",
-       quote(rod.environment == RodEnvironment::kRadiation ? "radiation" : "convection"));
-  line("convection_w_m2k", format_number(rod.convection_w_m2k));
-  line("emissivity", format_number(rod.emissivity));
-  const auto temperature = [&](std::string_view constant_key, std::string_view profile_key,
-                               const TemperatureProfile& profile) {
-    if (profile.points.size() == 1)
-      line(constant_key, format_number(kelvin_to_celsius(profile.points[0].temperature_k)));
-    else
-      line(profile_key, format_profile(profile));
-  };
-  temperature("ambient_temperature_c", "ambient_profile", rod.ambient_temperature);
-  temperature("initial_temperature_c", "initial_profile", rod.initial_temperature);
-
-  out += "\n[drilling]\n";
-  line("rotation_rpm", format_number(d.rotation_rpm));
-  line("clockwise_seen_from_above", d.clockwise_seen_from_above ? "true" : "false");
-  line("feed_mm_min", format_number(file_value(d.feed_m_s, d.feed_m_s * 6e4, mm_min_to_m_s)));
-  if (tool.start_tip_height_given)
-    line("start_tip_height_m", format_number(d.start_tip_height_m));
-  line("start_clearance_m", format_number(tool.start_clearance_m));
-  if (d.final_tip_height_m)
-    line("final_tip_height_m", format_number(*d.final_tip_height_m));
-  else
-    line("depth_mm", format_number(file_value(d.final_depth_m, d.final_depth_m * 1e3, mm_to_m)));
-  line("keep_going_s", format_number(d.keep_going_s));
-  line("axis_m", format_vec2(d.axis_x_m, d.axis_y_m));
-  if (d.torque_source == TorqueSource::kConstant)
-    line("torque_nm", format_number(d.prescribed_torque_nm));
-  if (d.torque_source == TorqueSource::kTimeSeries)
-    line("torque_csv", quote(tool.torque_csv.string()));
-  line("surface_margin_m", format_number(d.surface_margin_m));
-  line("stop_at_s", format_number(tool.stop_at_s));
-  line("domain_below_bit_m", format_number(d.domain_below_tip_m));
-  return out;
+  writer.out += "\n[tool.rod]\n";
+  write_keys(writer, rod_keys(), tool.drive.rod);
+  writer.out += "\n[drilling]\n";
+  write_keys(writer, drilling_keys(), tool);
 }
 
 // [sample] with every key, in the file's units.
@@ -2042,63 +2220,22 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
   out += "# Fully resolved scenario: every key, defaults included (temperatures in degrees C).\n";
   out += fmt::format("# Source: {}\n", source);
 
-  const SimulationSettings& simulation = scenario.simulation;
+  const KeyWriter writer{out, scenario.tool.has_value(), with_pacing};
   out += "\n[simulation]\n";
-  if (!scenario.tool)  // a drilling run lasts as long as the drilling
-    line("duration_s", format_number(simulation.duration_s));
-  line("time_step_s", format_number(simulation.time_step_s));
-  line("rayleigh_fraction", format_number(simulation.rayleigh_fraction));
-  line("gravity_m_s2", format_vec3(simulation.gravity_m_s2));
-  line("thermal_every", fmt::format("{}", simulation.thermal_every));
-  line("neighbor_skin_m", format_number(simulation.neighbor_skin_m));
-  line("threads", fmt::format("{}", simulation.threads));
-  line("time_scale", format_number(simulation.time_scale));
-  const SleepSettings& sleep = simulation.sleep;
+  write_keys(writer, simulation_keys(), scenario.simulation);
   out += "\n[simulation.sleep]\n";
-  line("enabled", sleep.enabled ? "true" : "false");
-  line("speed_m_s", format_number(sleep.speed_m_s));
-  line("acceleration_m_s2", format_number(sleep.acceleration_m_s2));
-  line("rest_time_s", format_number(sleep.rest_time_s));
-  line("wake_speed_m_s", format_number(sleep.wake_speed_m_s));
-  line("tool_margin_m", format_number(sleep.tool_margin_m));
-
+  write_keys(writer, sleep_keys(), scenario.simulation.sleep);
   out += "\n[output]\n";
-  line("timeseries_every_s", format_number(scenario.output.timeseries_every_s));
-  line("snapshot_every_s", format_number(scenario.output.snapshot_every_s));
-  line("checkpoint_every_wall_s", format_number(scenario.output.checkpoint_every_wall_s));
-  if (with_pacing)
-    line("progress_every_wall_s", format_number(scenario.output.progress_every_wall_s));
+  write_keys(writer, output_keys(), scenario.output);
 
   for (const MaterialSettings& material : scenario.materials) {
     out += "\n[[material]]\n";
-    line("name", quote(material.name));
-    line("density_kg_m3", format_number(material.density_kg_m3));
-    line("shear_modulus_pa", format_number(material.shear_modulus_pa));
-    line("poisson_ratio", format_number(material.poisson_ratio));
-    line("conductivity_w_mk", format_number(material.conductivity_w_mk));
-    // Written only when set, so that the hashes of the scenarios without it stay.
-    if (material.conduction_shear_modulus_pa > 0.0)
-      line("conduction_shear_modulus_pa", format_number(material.conduction_shear_modulus_pa));
-    if (material.heat_capacity_table_k.empty()) {
-      line("heat_capacity_j_kgk", format_number(material.heat_capacity_j_kgk));
-    } else {
-      std::string rows;
-      for (const auto& [temperature_k, heat_capacity] : material.heat_capacity_table_k) {
-        if (!rows.empty())
-          rows += ", ";
-        rows += format_vec2(kelvin_to_celsius(temperature_k), heat_capacity);
-      }
-      line("heat_capacity_table", "[" + rows + "]");
-    }
+    write_keys(writer, material_keys(), material);
   }
 
   for (const InteractionSettings& interaction : scenario.interactions) {
     out += "\n[[interaction]]\n";
-    line("materials",
-         fmt::format("[{}, {}]", quote(interaction.material_a), quote(interaction.material_b)));
-    line("friction", format_number(interaction.friction));
-    line("restitution", format_number(interaction.restitution));
-    line("rolling_friction", format_number(interaction.rolling_friction));
+    write_keys(writer, interaction_keys(), interaction);
   }
 
   for (const WallSettings& wall : scenario.walls) {
@@ -2117,17 +2254,11 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
       line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
   }
 
-  const IceSettings& ice = scenario.ice;
   out += "\n[ice]\n";
-  line("ice_wt_pct", format_number(ice.ice_wt_pct));
-  line("coefficient", format_number(ice.model.coefficient));
-  line("exposed_area_per_volume_m2_m3", format_number(ice.model.exposed_area_per_volume_m2_m3));
-  line("ice_density_kg_m3", format_number(ice.model.ice_density_kg_m3));
-  line("grain_density_kg_m3", format_number(ice.model.grain_density_kg_m3));
-  line("verdict_threshold_pct", format_number(ice.verdict_threshold_pct));
+  write_keys(writer, ice_keys(), scenario.ice);
 
   if (scenario.tool)
-    out += resolved_tool_toml(*scenario.tool);
+    write_tool(writer, *scenario.tool);
 
   if (scenario.sample) {
     out += resolved_sample_toml(*scenario.sample);
@@ -2167,6 +2298,16 @@ std::string resolved_toml(const Scenario& scenario) {
 
 std::string hashed_toml(const Scenario& scenario) {
   return resolved_toml_text(scenario, false);
+}
+
+std::vector<SectionDoc> scenario_key_docs() {
+  return {
+      key_docs("simulation", simulation_keys()),   key_docs("simulation.sleep", sleep_keys()),
+      key_docs("output", output_keys()),           key_docs("material", material_keys()),
+      key_docs("interaction", interaction_keys()), key_docs("tool", tool_keys()),
+      key_docs("tool.auger", auger_keys()),        key_docs("tool.rod", rod_keys()),
+      key_docs("drilling", drilling_keys()),       key_docs("ice", ice_keys()),
+  };
 }
 
 }  // namespace cryodrill

@@ -15,14 +15,11 @@
 #include <string_view>
 #include <vector>
 
+#include "cryodrill/scenario/key_doc.hpp"
+#include "cryodrill/scenario/scenario_error.hpp"
 #include "cryodrill/scenario/settings.hpp"
 
 namespace cryodrill {
-
-class ScenarioError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Reads and checks a scenario file. Relative paths inside it are resolved
 // against the file's directory.
@@ -44,5 +41,9 @@ std::string resolved_toml(const Scenario& scenario);
 // (a run's checkpoints, the sample cache), so that such a key, changed or
 // newly added, neither refuses a checkpoint nor prepares a cached sample again.
 std::string hashed_toml(const Scenario& scenario);
+
+// The key tables of the sections the loader reads by table, as
+// docs/scenario.md gives them (its tables are checked against these).
+std::vector<SectionDoc> scenario_key_docs();
 
 }  // namespace cryodrill
