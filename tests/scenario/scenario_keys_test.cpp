@@ -8,7 +8,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,20 +53,19 @@ std::string markdown_row(const KeyDoc& key) {
          " | " + key.meaning + " |";
 }
 
-// The rows of the first key table right under a heading that names
-// `section` ("## `[simulation]`", "### `[[material]]`", "### `[tool.rod]`:
-// ..."); empty when there is none.
+// The rows of the first key table right under a heading that starts with
+// `section` after its '#'s ("## `[simulation]`", "### `[tool.rod]`: the
+// drill string's ..."); empty when there is none.
 std::vector<std::vector<std::string>> docs_rows(const std::string& docs,
                                                 const std::string& section) {
   std::istringstream lines(docs);
-  const std::regex heading("^#+ `\\[\\[?" + std::regex_replace(section, std::regex("\\."), "\\.") +
-                           "\\]\\]?`.*");
   std::string line;
   bool under_heading = false;
   std::vector<std::vector<std::string>> rows;
   while (std::getline(lines, line)) {
     if (line.starts_with("#")) {
-      under_heading = std::regex_match(line, heading);
+      const std::size_t text = line.find_first_not_of("# ");
+      under_heading = text != std::string::npos && line.compare(text, section.size(), section) == 0;
       continue;
     }
     if (under_heading && line.starts_with("| key |")) {
@@ -84,15 +82,15 @@ TEST(ScenarioKeys, DocsTablesAreTheCodes) {
   const std::string docs = read_text(fs::path(CRYODRILL_SOURCE_DIR) / "docs" / "scenario.md");
   ASSERT_FALSE(docs.empty());
   const std::vector<SectionDoc> sections = scenario_key_docs();
-  ASSERT_GE(sections.size(), 10u);
+  ASSERT_GE(sections.size(), 14u);
   for (const SectionDoc& section : sections) {
-    SCOPED_TRACE("[" + section.section + "]");
+    SCOPED_TRACE(section.section);
     const auto rows = docs_rows(docs, section.section);
     std::string expected;
     for (const KeyDoc& key : section.keys)
       expected += markdown_row(key) + "\n";
     ASSERT_EQ(rows.size(), section.keys.size())
-        << "docs/scenario.md's table under [" << section.section << "] should have these rows:\n"
+        << "docs/scenario.md's table under " << section.section << " should have these rows:\n"
         << expected;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const KeyDoc& key = section.keys[i];

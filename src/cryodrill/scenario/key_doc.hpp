@@ -17,7 +17,9 @@ struct KeyDoc {
 };
 
 struct SectionDoc {
-  std::string section;  // as the docs' heading names it: "simulation", "tool.rod", "material"
+  // How the docs' heading of the section starts, after its '#'s:
+  // "`[simulation]`", "`[[material]]`", "`[sample]` with `from`".
+  std::string section;
   std::vector<KeyDoc> keys;
 };
 

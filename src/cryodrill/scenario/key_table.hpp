@@ -207,8 +207,8 @@ std::string key_allowed(const Key<S>& key) {
   return std::visit(words, key.field);
 }
 
-// The section's table as docs/scenario.md gives it; `defaults` holds the
-// defaults the table shows.
+// The section's table as docs/scenario.md gives it under the heading that
+// starts with `section`; `defaults` holds the defaults the table shows.
 template <class S>
 SectionDoc key_docs(std::string section, const std::vector<Key<S>>& keys, const S& defaults = {}) {
   SectionDoc doc{std::move(section), {}};

@@ -692,13 +692,428 @@ std::vector<SizeBin> read_size_distribution(const Origins& origins, const toml::
   return bins;
 }
 
+// [sample] with `from`: a prepared sample, and the ice of its zones.
+void read_zone_ice(const TableReader& reader, SampleSettings& sample) {
+  const toml::node* ice = reader.find("zone_ice_wt_pct");
+  if (ice == nullptr)
+    return;
+  const toml::array* array = ice->as_array();
+  if (array == nullptr || array->empty())
+    fail(reader.origins().where(*ice), "sample.zone_ice_wt_pct",
+         "expected a non-empty array of numbers, got " + type_name(*ice));
+  for (std::size_t i = 0; i < array->size(); ++i)
+    sample.zone_ice_wt_pct.push_back(to_number(reader.origins(), (*array)[i],
+                                               fmt::format("sample.zone_ice_wt_pct[{}]", i),
+                                               {0.0, true, 100.0, false}));
+}
+void write_zone_ice(const KeyWriter& writer, const SampleSettings& sample) {
+  if (sample.zone_ice_wt_pct.empty())
+    return;
+  std::string values;
+  for (const double ice : sample.zone_ice_wt_pct)
+    values += (values.empty() ? "" : ", ") + format_number(ice);
+  writer.line("zone_ice_wt_pct", "[" + values + "]");
+}
+void write_from(const KeyWriter& writer, const SampleSettings& sample) {
+  writer.line("from", quote(sample.from.string()));
+}
+
+const std::vector<Key<SampleSettings>>& sample_from_keys() {
+  static const std::vector<Key<SampleSettings>> keys = {
+      // Read by read_sample, which knows the scenario's folder.
+      {.name = "from",
+       .unit = "path",
+       .write = write_from,
+       .default_value = "none",
+       .allowed = "an existing file; no other `[sample]` key beside it but `zone_ice_wt_pct`",
+       .meaning = "A checkpoint written by `cryodrill prepare`, relative to the scenario file's "
+                  "folder (stored as an absolute path). Its `.zones.csv` must lie beside it."},
+      {.name = "zone_ice_wt_pct",
+       .unit = "wt%",
+       .read = read_zone_ice,
+       .write = write_zone_ice,
+       .default_value = "the `.zones.csv`'s",
+       .allowed = "non-empty array, each in [0, 100); one value for each zone of the sample "
+                  "(counted from 0, as in its `.zones.csv`)",
+       .meaning = "The ice content of each zone's particles, in place of the one the sample was "
+                  "prepared with. A scenario prepared on the fly (below) writes it from its own "
+                  "`[sample]`, so cases that differ in ice content share one cached sample. A "
+                  "zone the list does not reach is refused when the run starts."},
+  };
+  return keys;
+}
+
+// [sample] without `from`: a sample to prepare.
+void write_wall_material(const KeyWriter& writer, const SampleSettings& sample) {
+  writer.line("wall_material", quote(sample.wall_material));
+}
+
+// Uniform or a profile over height, not both.
+void read_sample_temperature(const TableReader& reader, SampleSettings& sample) {
+  if (const toml::node* profile = reader.find("temperature_profile")) {
+    if (reader.find("temperature_c") != nullptr)
+      fail(reader.origins().where(*profile), "sample.temperature_profile",
+           "give temperature_c or temperature_profile, not both");
+    sample.temperature_profile_k =
+        read_temperature_profile(reader.origins(), *profile, "sample.temperature_profile");
+  } else {
+    sample.temperature_k =
+        reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
+  }
+}
+void write_sample_temperature(const KeyWriter& writer, const SampleSettings& sample) {
+  if (sample.temperature_profile_k.empty())
+    writer.line("temperature_c", format_number(kelvin_to_celsius(sample.temperature_k)));
+}
+void write_sample_temperature_profile(const KeyWriter& writer, const SampleSettings& sample) {
+  if (sample.temperature_profile_k.empty())
+    return;
+  std::string rows;
+  for (const auto& [height, temperature_k] : sample.temperature_profile_k) {
+    if (!rows.empty())
+      rows += ", ";
+    rows += format_vec2(height, kelvin_to_celsius(temperature_k));
+  }
+  writer.line("temperature_profile", "[" + rows + "]");
+}
+
+// Not below relax_min_s, read before it.
+void read_relax_max(const TableReader& reader, SampleSettings& sample) {
+  sample.relax_max_s = reader.number("relax_max_s", sample.relax_max_s, kPositive);
+  if (sample.relax_max_s < sample.relax_min_s) {
+    const toml::node* node = reader.find("relax_max_s");
+    fail(node ? reader.origins().where(*node) : reader.where(), "sample.relax_max_s",
+         fmt::format("must be >= relax_min_s ({})", sample.relax_min_s));
+  }
+}
+
+// Absent: the simulation's.
+void read_sample_rayleigh_fraction(const TableReader& reader, SampleSettings& sample) {
+  if (reader.find("rayleigh_fraction") != nullptr)
+    sample.rayleigh_fraction = reader.number("rayleigh_fraction", 0.0, {0.0, false, 1.0, true});
+}
+void write_sample_rayleigh_fraction(const KeyWriter& writer, const SampleSettings& sample) {
+  if (sample.rayleigh_fraction)
+    writer.line("rayleigh_fraction", format_number(*sample.rayleigh_fraction));
+}
+
+const std::vector<Key<SampleSettings>>& sample_keys() {
+  static const std::vector<Key<SampleSettings>> keys = {
+      {.name = "container_radius_m",
+       .unit = "m",
+       .field = &SampleSettings::container_radius_m,
+       .bounds = kPositive,
+       .meaning = "Radius of the cylindrical sample and its container."},
+      {.name = "height_m",
+       .unit = "m",
+       .field = &SampleSettings::height_m,
+       .bounds = kPositive,
+       .meaning = "Nominal height of the prepared bed. It sizes derived zone counts and depth "
+                  "bands; the measured surface height is reported."},
+      // Read by read_sample, which knows the materials.
+      {.name = "wall_material",
+       .unit = "–",
+       .write = write_wall_material,
+       .default_value = "*required*",
+       .allowed = "a declared material",
+       .meaning = "Material of the floor and the cylinder."},
+      {.name = "temperature_c",
+       .unit = "°C",
+       .read = read_sample_temperature,
+       .write = write_sample_temperature,
+       .default_value = "`-196.0`",
+       .allowed = "> -273.15",
+       .meaning = "Uniform initial temperature. Give this or `temperature_profile`, not both."},
+      {.name = "temperature_profile",
+       .unit = "[m, °C]",
+       .write = write_sample_temperature_profile,
+       .default_value = "none",
+       .allowed = "≥ 2 rows `[height_m, temperature_c]`, heights strictly ascending",
+       .meaning = "Initial temperature over height (z from the floor), linear between rows and "
+                  "constant beyond the ends, set at each particle's final height."},
+      {.name = "ice_wt_pct",
+       .unit = "wt%",
+       .field = &SampleSettings::ice_wt_pct,
+       .bounds = {0.0, true, 100.0, false},
+       .meaning = "Ice content of every zone that gives none, carried per particle for the "
+                  "sublimation estimate."},
+      {.name = "seed",
+       .unit = "1",
+       .field = &SampleSettings::seed,
+       .integers = {.min = 0, .max = kInt64Max},
+       .meaning = "Random seed of sizes, insertion and deposition. The same seed gives the same "
+                  "sample."},
+      {.name = "solid_fraction_estimate",
+       .unit = "1",
+       .field = &SampleSettings::solid_fraction_estimate,
+       .bounds = {0.0, false, 0.74, true},
+       .meaning = "The solid fraction assumed to derive the count of a zone whose `count` is 0: "
+                  "count = this × zone volume / mean particle volume."},
+      {.name = "insertion_solid_fraction",
+       .unit = "1",
+       .field = &SampleSettings::insertion_solid_fraction,
+       .bounds = {0.0, false, 0.38, true},
+       .meaning = "Solid fraction of the random sequential insertion (it saturates near 0.38); "
+                  "the insertion column is as tall as this needs."},
+      {.name = "deposition",
+       .unit = "–",
+       .field = &SampleSettings::deposition,
+       .meaning = "Deposit the inserted spheres geometrically before settling (sample.md). "
+                  "`false`: the DEM settles the insertion column."},
+      {.name = "confine_zones",
+       .unit = "–",
+       .field = &SampleSettings::confine_zones,
+       .meaning = "Zone membranes while the bed settles: each zone's particle centres stay in "
+                  "its band of radii (sample.md)."},
+      {.name = "local_damping",
+       .unit = "1",
+       .field = &SampleSettings::local_damping,
+       .bounds = {0.0, true, 1.0, false},
+       .meaning = "Cundall's local damping while the bed settles and is compacted (not while it "
+                  "relaxes); `0` turns it off."},
+      {.name = "settle_energy_ratio",
+       .unit = "1",
+       .field = &SampleSettings::settle_energy_ratio,
+       .bounds = kPositive,
+       .meaning = "Settled and relaxed below this kinetic energy ratio: the mean over particles "
+                  "of ½ m v² / (m g d)."},
+      {.name = "settle_force_ratio",
+       .unit = "1",
+       .field = &SampleSettings::settle_force_ratio,
+       .bounds = kPositive,
+       .meaning = "Relaxed below this unbalanced force ratio as well: mean net force / mean "
+                  "contact force."},
+      {.name = "settle_max_s",
+       .unit = "s",
+       .field = &SampleSettings::settle_max_s,
+       .bounds = kPositive,
+       .meaning = "Simulated time after which settling stops even if it has not converged (the "
+                  "report says so)."},
+      {.name = "relax_min_s",
+       .unit = "s",
+       .field = &SampleSettings::relax_min_s,
+       .bounds = kNonNegative,
+       .meaning = "Shortest relaxation after the piston is removed."},
+      {.name = "relax_max_s",
+       .unit = "s",
+       .field = &SampleSettings::relax_max_s,
+       .bounds = kPositive,
+       .read = read_relax_max,
+       .allowed = ">= `relax_min_s`",
+       .meaning = "Longest relaxation (the report says if it did not converge)."},
+      {.name = "rayleigh_fraction",
+       .unit = "1",
+       .read = read_sample_rayleigh_fraction,
+       .write = write_sample_rayleigh_fraction,
+       .default_value = "`[simulation]`'s",
+       .allowed = "(0, 1]",
+       .meaning = "The preparation's step as a fraction of the Rayleigh time (when "
+                  "`time_step_s = 0`). A run on the sample steps at `[simulation]`'s, so a "
+                  "sample can be prepared at one step and drilled at another; the sample cache "
+                  "keys on the preparation's step, whichever key gives it."},
+      // Read and written by their own sections.
+      {.name = "zone",
+       .unit = "tables",
+       .default_value = "*required*",
+       .allowed = "at least one; see below",
+       .meaning = "The bands of the sample: `[[sample.zone]]`."},
+      {.name = "compaction",
+       .unit = "table",
+       .default_value = "the defaults below",
+       .allowed = "see below",
+       .meaning = "How the sample is pressed: `[sample.compaction]`."},
+  };
+  return keys;
+}
+
+// [sample.compaction]: the target is a pressure or a bulk density, not both.
+void read_compaction_target(const TableReader& reader, CompactionSettings& compaction) {
+  const toml::node* density = reader.find("bulk_density_kg_m3");
+  if (density != nullptr) {
+    if (reader.find("pressure_pa") != nullptr)
+      fail(reader.origins().where(*density), reader.key_path("bulk_density_kg_m3"),
+           "give pressure_pa or bulk_density_kg_m3, not both");
+    compaction.target = CompactionTarget::kBulkDensity;
+    compaction.bulk_density_kg_m3 = reader.required_number("bulk_density_kg_m3", kPositive);
+  } else {
+    compaction.pressure_pa = reader.number("pressure_pa", compaction.pressure_pa, kPositive);
+  }
+}
+void write_pressure(const KeyWriter& writer, const CompactionSettings& compaction) {
+  if (compaction.target == CompactionTarget::kPressure)
+    writer.line("pressure_pa", format_number(compaction.pressure_pa));
+}
+void write_bulk_density(const KeyWriter& writer, const CompactionSettings& compaction) {
+  if (compaction.target == CompactionTarget::kBulkDensity)
+    writer.line("bulk_density_kg_m3", format_number(compaction.bulk_density_kg_m3));
+}
+
+// Above the pressure target, read before it.
+void read_max_pressure(const TableReader& reader, CompactionSettings& compaction) {
+  compaction.max_pressure_pa =
+      reader.number("max_pressure_pa", compaction.max_pressure_pa, kPositive);
+  if (compaction.target == CompactionTarget::kPressure &&
+      !(compaction.pressure_pa < compaction.max_pressure_pa)) {
+    const toml::node* node = reader.find("pressure_pa");
+    fail(node ? reader.origins().where(*node) : reader.where(), reader.key_path("pressure_pa"),
+         fmt::format("must be < max_pressure_pa ({})", compaction.max_pressure_pa));
+  }
+}
+void write_piston_material(const KeyWriter& writer, const CompactionSettings& compaction) {
+  writer.line("piston_material", quote(compaction.piston_material));
+}
+
+const std::vector<Key<CompactionSettings>>& compaction_keys() {
+  static const std::vector<Key<CompactionSettings>> keys = {
+      {.name = "cycles",
+       .unit = "1",
+       .field = &CompactionSettings::cycles,
+       .meaning = "Times the piston is pressed (the lab pressed five times); `0`: no "
+                  "compaction."},
+      {.name = "pressure_pa",
+       .unit = "Pa",
+       .field = &CompactionSettings::pressure_pa,
+       .bounds = kPositive,
+       .read = read_compaction_target,
+       .write = write_pressure,
+       .allowed = "> 0, < `max_pressure_pa`",
+       .meaning = "Target mean pressure on the piston (the paper gives none; 20 kPa is 77 N on a "
+                  "70 mm piston). Give this or `bulk_density_kg_m3`, not both."},
+      {.name = "bulk_density_kg_m3",
+       .unit = "kg/m³",
+       .write = write_bulk_density,
+       .default_value = "none",
+       .allowed = "> 0",
+       .meaning = "Target bulk density under the piston: total mass / (π R² × piston height)."},
+      {.name = "piston_speed_m_s",
+       .unit = "m/s",
+       .field = &CompactionSettings::piston_speed_m_s,
+       .bounds = kPositive,
+       .meaning = "Approach speed, servo speed limit and retreat speed of all cycles but the "
+                  "last."},
+      {.name = "unload_speed_m_s",
+       .unit = "m/s",
+       .field = &CompactionSettings::unload_speed_m_s,
+       .bounds = kPositive,
+       .meaning = "Retreat speed of the last cycle (a slow retreat leaves the surface at rest)."},
+      {.name = "hold_s",
+       .unit = "s",
+       .field = &CompactionSettings::hold_s,
+       .bounds = kNonNegative,
+       .meaning = "Time held at the target in each cycle."},
+      {.name = "max_pressure_pa",
+       .unit = "Pa",
+       .field = &CompactionSettings::max_pressure_pa,
+       .bounds = kPositive,
+       .read = read_max_pressure,
+       .meaning = "Every load stops at this pressure (the report marks the cycle `capped`)."},
+      // Read by read_compaction, which knows the materials.
+      {.name = "piston_material",
+       .unit = "–",
+       .write = write_piston_material,
+       .default_value = "`wall_material`",
+       .allowed = "a declared material",
+       .meaning = "Material of the piston."},
+  };
+  return keys;
+}
+
+void write_zone_name(const KeyWriter& writer, const SampleZoneSettings& zone) {
+  writer.line("name", quote(zone.name));
+}
+void write_zone_diameter(const KeyWriter& writer, const SampleZoneSettings& zone) {
+  if (zone.size_distribution.empty())
+    writer.line("diameter_m", format_number(zone.diameter_m));
+}
+void write_size_distribution(const KeyWriter& writer, const SampleZoneSettings& zone) {
+  if (zone.size_distribution.empty())
+    return;
+  std::string rows;
+  for (const SizeBin& bin : zone.size_distribution) {
+    if (!rows.empty())
+      rows += ", ";
+    rows += fmt::format("[{}, {}, {}]", format_number(bin.d_min_m), format_number(bin.d_max_m),
+                        format_number(bin.mass_fraction));
+  }
+  writer.line("size_distribution", "[" + rows + "]");
+}
+void write_zone_material(const KeyWriter& writer, const SampleZoneSettings& zone) {
+  writer.line("material", quote(zone.material));
+}
+
+// [[sample.zone]]. Its keys are read by read_sample_zone, not by read_keys:
+// their ranges and defaults depend on the [sample] around them. The table
+// gives their names, their docs and how they are written.
+const std::vector<Key<SampleZoneSettings>>& zone_keys() {
+  static const std::vector<Key<SampleZoneSettings>> keys = {
+      {.name = "name",
+       .unit = "–",
+       .write = write_zone_name,
+       .default_value = "`zone<N>` (N from 0)",
+       .allowed = "non-empty; no commas, quotes or whitespace; unique",
+       .meaning = "Used in reports."},
+      {.name = "radius_min_m",
+       .unit = "m",
+       .field = &SampleZoneSettings::radius_min_m,
+       .bounds = kNonNegative,
+       .meaning = "Inner radius of the band."},
+      {.name = "radius_max_m",
+       .unit = "m",
+       .field = &SampleZoneSettings::radius_max_m,
+       .default_value = "*required*",
+       .allowed = "> `radius_min_m`, <= `container_radius_m`",
+       .meaning = "Outer radius of the band (the outermost zone's spheres also stay inside the "
+                  "container)."},
+      {.name = "depth_min_m",
+       .unit = "m",
+       .field = &SampleZoneSettings::depth_min_m,
+       .bounds = kNonNegative,
+       .meaning = "Top of the band, below the nominal top."},
+      {.name = "depth_max_m",
+       .unit = "m",
+       .field = &SampleZoneSettings::depth_max_m,
+       .default_value = "`height_m`",
+       .allowed = "> `depth_min_m`, <= `height_m`",
+       .meaning = "Bottom of the band."},
+      {.name = "diameter_m",
+       .unit = "m",
+       .write = write_zone_diameter,
+       .default_value = "*required* unless `size_distribution`",
+       .allowed = "> 0; fits between `radius_min_m` and the container, and in `height_m`",
+       .meaning = "Equal spheres."},
+      {.name = "size_distribution",
+       .unit = "[m, m, 1]",
+       .write = write_size_distribution,
+       .default_value = "none",
+       .allowed = "≥ 1 row `[d_min_m, d_max_m, mass_fraction]`, 0 < d_min_m <= d_max_m, "
+                  "fractions in (0, 1] summing to 1 (within 1e-6)",
+       .meaning = "Mass fractions of diameter ranges, as in the paper's Table 1; diameters "
+                  "uniform within a range. Give this or `diameter_m`, not both."},
+      {.name = "material",
+       .unit = "–",
+       .write = write_zone_material,
+       .default_value = "*required*",
+       .allowed = "a declared material",
+       .meaning = "The zone's particles."},
+      {.name = "count",
+       .unit = "1",
+       .field = &SampleZoneSettings::count,
+       .meaning = "Number of particles; `0` derives it from `solid_fraction_estimate`."},
+      {.name = "ice_wt_pct",
+       .unit = "wt%",
+       .field = &SampleZoneSettings::ice_wt_pct,
+       .bounds = {0.0, true, 100.0, false},
+       .default_value = "`[sample] ice_wt_pct`",
+       .meaning = "Ice content of the zone's particles."},
+  };
+  return keys;
+}
+
 SampleZoneSettings read_sample_zone(const Origins& origins, const toml::table& table,
                                     const std::string& path, const SampleSettings& sample,
                                     std::size_t index,
                                     const std::vector<MaterialSettings>& materials) {
-  const TableReader reader(origins, table, path,
-                           {"name", "radius_min_m", "radius_max_m", "depth_min_m", "depth_max_m",
-                            "diameter_m", "size_distribution", "material", "count", "ice_wt_pct"});
+  const TableReader reader(origins, table, path, key_names(zone_keys()));
   SampleZoneSettings zone;
   if (reader.find("name") != nullptr) {
     // Zone names appear in reports and CSV files, so they are kept simple too.
@@ -773,36 +1188,10 @@ SampleZoneSettings read_sample_zone(const Origins& origins, const toml::table& t
 CompactionSettings read_compaction(const Origins& origins, const toml::table& table,
                                    const std::string& path, const SampleSettings& sample,
                                    const std::vector<MaterialSettings>& materials) {
-  const TableReader reader(origins, table, path,
-                           {"cycles", "pressure_pa", "bulk_density_kg_m3", "piston_speed_m_s",
-                            "unload_speed_m_s", "hold_s", "max_pressure_pa", "piston_material"});
+  const auto& keys = compaction_keys();
+  const TableReader reader(origins, table, path, key_names(keys));
   CompactionSettings compaction;
-  compaction.cycles = static_cast<int>(reader.integer("cycles", compaction.cycles, 0, kIntMax));
-
-  // The target: a pressure or a bulk density, not both.
-  const toml::node* density = reader.find("bulk_density_kg_m3");
-  if (density != nullptr) {
-    if (reader.find("pressure_pa") != nullptr)
-      fail(origins.where(*density), reader.key_path("bulk_density_kg_m3"),
-           "give pressure_pa or bulk_density_kg_m3, not both");
-    compaction.target = CompactionTarget::kBulkDensity;
-    compaction.bulk_density_kg_m3 = reader.required_number("bulk_density_kg_m3", kPositive);
-  } else {
-    compaction.pressure_pa = reader.number("pressure_pa", compaction.pressure_pa, kPositive);
-  }
-  compaction.piston_speed_m_s =
-      reader.number("piston_speed_m_s", compaction.piston_speed_m_s, kPositive);
-  compaction.unload_speed_m_s =
-      reader.number("unload_speed_m_s", compaction.unload_speed_m_s, kPositive);
-  compaction.hold_s = reader.number("hold_s", compaction.hold_s, kNonNegative);
-  compaction.max_pressure_pa =
-      reader.number("max_pressure_pa", compaction.max_pressure_pa, kPositive);
-  if (compaction.target == CompactionTarget::kPressure &&
-      !(compaction.pressure_pa < compaction.max_pressure_pa)) {
-    const toml::node* node = reader.find("pressure_pa");
-    fail(node ? origins.where(*node) : reader.where(), reader.key_path("pressure_pa"),
-         fmt::format("must be < max_pressure_pa ({})", compaction.max_pressure_pa));
-  }
+  read_keys(reader, keys, compaction);
   compaction.piston_material = reader.find("piston_material") != nullptr
                                    ? read_material_reference(reader, "piston_material", materials)
                                    : sample.wall_material;
@@ -818,7 +1207,8 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
   if (const toml::node* from = table.get("from")) {
     // A prepared sample: the checkpoint must exist (it is read when the
     // simulation is built, which checks it against the materials).
-    const TableReader reader(origins, table, "sample", {"from", "zone_ice_wt_pct"}, "with from");
+    const auto& keys = sample_from_keys();
+    const TableReader reader(origins, table, "sample", key_names(keys), "with from");
     const std::string text = to_string(origins, *from, "sample.from");
     if (text.empty())
       fail(origins.where(*from), "sample.from", "must not be empty");
@@ -830,83 +1220,18 @@ SampleSettings read_sample(const Origins& origins, const toml::table& table,
     if (error || !std::filesystem::is_regular_file(path, error))
       fail(origins.where(*from), "sample.from", fmt::format("file not found: {}", path.string()));
     sample.from = path;
-    if (const toml::node* ice = reader.find("zone_ice_wt_pct")) {
-      const toml::array* array = ice->as_array();
-      if (array == nullptr || array->empty())
-        fail(origins.where(*ice), "sample.zone_ice_wt_pct",
-             "expected a non-empty array of numbers, got " + type_name(*ice));
-      for (std::size_t i = 0; i < array->size(); ++i)
-        sample.zone_ice_wt_pct.push_back(to_number(origins, (*array)[i],
-                                                   fmt::format("sample.zone_ice_wt_pct[{}]", i),
-                                                   {0.0, true, 100.0, false}));
-    }
+    read_keys(reader, keys, sample);  // zone_ice_wt_pct
     return sample;
   }
 
-  const TableReader reader(origins, table, "sample",
-                           {"from",
-                            "container_radius_m",
-                            "height_m",
-                            "wall_material",
-                            "temperature_c",
-                            "temperature_profile",
-                            "ice_wt_pct",
-                            "seed",
-                            "solid_fraction_estimate",
-                            "insertion_solid_fraction",
-                            "deposition",
-                            "confine_zones",
-                            "local_damping",
-                            "settle_energy_ratio",
-                            "settle_force_ratio",
-                            "settle_max_s",
-                            "relax_min_s",
-                            "relax_max_s",
-                            "rayleigh_fraction",
-                            "zone",
-                            "compaction"});
-  sample.container_radius_m =
-      reader.number("container_radius_m", sample.container_radius_m, kPositive);
-  sample.height_m = reader.number("height_m", sample.height_m, kPositive);
+  // `from` is absent here; it stays allowed so that the message for another
+  // key names every key of a sample to prepare.
+  const auto& keys = sample_keys();
+  std::vector<std::string_view> allowed = key_names(keys);
+  allowed.insert(allowed.begin(), "from");
+  const TableReader reader(origins, table, "sample", allowed);
+  read_keys(reader, keys, sample);
   sample.wall_material = read_material_reference(reader, "wall_material", materials);
-
-  // Initial temperature: uniform or a profile over height, not both.
-  if (const toml::node* profile = reader.find("temperature_profile")) {
-    if (reader.find("temperature_c") != nullptr)
-      fail(origins.where(*profile), "sample.temperature_profile",
-           "give temperature_c or temperature_profile, not both");
-    sample.temperature_profile_k =
-        read_temperature_profile(origins, *profile, "sample.temperature_profile");
-  } else {
-    sample.temperature_k =
-        reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
-  }
-  sample.ice_wt_pct = reader.number("ice_wt_pct", sample.ice_wt_pct, {0.0, true, 100.0, false});
-  sample.seed = static_cast<std::uint64_t>(reader.integer("seed", 1, 0, kInt64Max));
-
-  // Filling and settling.
-  sample.solid_fraction_estimate = reader.number(
-      "solid_fraction_estimate", sample.solid_fraction_estimate, {0.0, false, 0.74, true});
-  sample.insertion_solid_fraction = reader.number(
-      "insertion_solid_fraction", sample.insertion_solid_fraction, {0.0, false, 0.38, true});
-  sample.deposition = reader.boolean("deposition", sample.deposition);
-  sample.confine_zones = reader.boolean("confine_zones", sample.confine_zones);
-  sample.local_damping =
-      reader.number("local_damping", sample.local_damping, {0.0, true, 1.0, false});
-  sample.settle_energy_ratio =
-      reader.number("settle_energy_ratio", sample.settle_energy_ratio, kPositive);
-  sample.settle_force_ratio =
-      reader.number("settle_force_ratio", sample.settle_force_ratio, kPositive);
-  sample.settle_max_s = reader.number("settle_max_s", sample.settle_max_s, kPositive);
-  sample.relax_min_s = reader.number("relax_min_s", sample.relax_min_s, kNonNegative);
-  sample.relax_max_s = reader.number("relax_max_s", sample.relax_max_s, kPositive);
-  if (sample.relax_max_s < sample.relax_min_s) {
-    const toml::node* node = reader.find("relax_max_s");
-    fail(node ? origins.where(*node) : reader.where(), "sample.relax_max_s",
-         fmt::format("must be >= relax_min_s ({})", sample.relax_min_s));
-  }
-  if (reader.find("rayleigh_fraction") != nullptr)
-    sample.rayleigh_fraction = reader.number("rayleigh_fraction", 0.0, {0.0, false, 1.0, true});
 
   // [[sample.zone]]: at least one, names unique, bands disjoint.
   const std::vector<const toml::table*> zones = reader.array_of_tables("zone");
@@ -999,9 +1324,6 @@ void read_wall_thickness(const TableReader& reader, ToolRodSettings& rod) {
   rod.wall_thickness_m = reader.number("wall_thickness_m", rod.wall_thickness_m,
                                        {0.0, false, 0.5 * rod.outer_diameter_m, true});
 }
-void write_wall_thickness(const KeyWriter& writer, const ToolRodSettings& rod) {
-  writer.line("wall_thickness_m", format_number(rod.wall_thickness_m));
-}
 
 void read_environment(const TableReader& reader, ToolRodSettings& rod) {
   if (reader.find("environment") != nullptr)
@@ -1035,9 +1357,8 @@ const std::vector<Key<ToolRodSettings>>& rod_keys() {
        .meaning = "Sets the exchange area π D L; the default is the envelope (paper sec. 3)."},
       {.name = "wall_thickness_m",
        .unit = "m",
+       .field = &ToolRodSettings::wall_thickness_m,
        .read = read_wall_thickness,
-       .write = write_wall_thickness,
-       .default_value = "`0.0025`",
        .allowed = "(0, D/2]",
        .meaning = "Pipe wall; sets the conducting section (paper: 2–3 mm)."},
       {.name = "conductivity_w_mk",
@@ -2075,89 +2396,19 @@ void write_tool(const KeyWriter& writer, const ToolSettings& tool) {
 }
 
 // [sample] with every key, in the file's units.
-std::string resolved_sample_toml(const SampleSettings& sample) {
-  std::string out;
-  const auto line = [&](std::string_view key, const std::string& value) {
-    out += fmt::format("{} = {}\n", key, value);
-  };
-  out += "\n[sample]\n";
+void write_sample(const KeyWriter& writer, const SampleSettings& sample) {
+  writer.out += "\n[sample]\n";
   if (!sample.from.empty()) {
-    line("from", quote(sample.from.string()));
-    if (!sample.zone_ice_wt_pct.empty()) {
-      std::string values;
-      for (double ice : sample.zone_ice_wt_pct)
-        values += (values.empty() ? "" : ", ") + format_number(ice);
-      line("zone_ice_wt_pct", "[" + values + "]");
-    }
-    return out;
+    write_keys(writer, sample_from_keys(), sample);
+    return;
   }
-  line("container_radius_m", format_number(sample.container_radius_m));
-  line("height_m", format_number(sample.height_m));
-  line("wall_material", quote(sample.wall_material));
-  if (sample.temperature_profile_k.empty()) {
-    line("temperature_c", format_number(kelvin_to_celsius(sample.temperature_k)));
-  } else {
-    std::string rows;
-    for (const auto& [height, temperature_k] : sample.temperature_profile_k) {
-      if (!rows.empty())
-        rows += ", ";
-      rows += format_vec2(height, kelvin_to_celsius(temperature_k));
-    }
-    line("temperature_profile", "[" + rows + "]");
-  }
-  line("ice_wt_pct", format_number(sample.ice_wt_pct));
-  line("seed", fmt::format("{}", sample.seed));
-  line("solid_fraction_estimate", format_number(sample.solid_fraction_estimate));
-  line("insertion_solid_fraction", format_number(sample.insertion_solid_fraction));
-  line("deposition", sample.deposition ? "true" : "false");
-  line("confine_zones", sample.confine_zones ? "true" : "false");
-  line("local_damping", format_number(sample.local_damping));
-  line("settle_energy_ratio", format_number(sample.settle_energy_ratio));
-  line("settle_force_ratio", format_number(sample.settle_force_ratio));
-  line("settle_max_s", format_number(sample.settle_max_s));
-  line("relax_min_s", format_number(sample.relax_min_s));
-  line("relax_max_s", format_number(sample.relax_max_s));
-  if (sample.rayleigh_fraction)  // absent: the simulation's
-    line("rayleigh_fraction", format_number(*sample.rayleigh_fraction));
-
-  const CompactionSettings& compaction = sample.compaction;
-  out += "\n[sample.compaction]\n";
-  line("cycles", fmt::format("{}", compaction.cycles));
-  if (compaction.target == CompactionTarget::kPressure) {
-    line("pressure_pa", format_number(compaction.pressure_pa));
-  } else {
-    line("bulk_density_kg_m3", format_number(compaction.bulk_density_kg_m3));
-  }
-  line("piston_speed_m_s", format_number(compaction.piston_speed_m_s));
-  line("unload_speed_m_s", format_number(compaction.unload_speed_m_s));
-  line("hold_s", format_number(compaction.hold_s));
-  line("max_pressure_pa", format_number(compaction.max_pressure_pa));
-  line("piston_material", quote(compaction.piston_material));
-
+  write_keys(writer, sample_keys(), sample);
+  writer.out += "\n[sample.compaction]\n";
+  write_keys(writer, compaction_keys(), sample.compaction);
   for (const SampleZoneSettings& zone : sample.zones) {
-    out += "\n[[sample.zone]]\n";
-    line("name", quote(zone.name));
-    line("radius_min_m", format_number(zone.radius_min_m));
-    line("radius_max_m", format_number(zone.radius_max_m));
-    line("depth_min_m", format_number(zone.depth_min_m));
-    line("depth_max_m", format_number(zone.depth_max_m));
-    if (zone.size_distribution.empty()) {
-      line("diameter_m", format_number(zone.diameter_m));
-    } else {
-      std::string rows;
-      for (const SizeBin& bin : zone.size_distribution) {
-        if (!rows.empty())
-          rows += ", ";
-        rows += fmt::format("[{}, {}, {}]", format_number(bin.d_min_m), format_number(bin.d_max_m),
-                            format_number(bin.mass_fraction));
-      }
-      line("size_distribution", "[" + rows + "]");
-    }
-    line("material", quote(zone.material));
-    line("count", fmt::format("{}", zone.count));
-    line("ice_wt_pct", format_number(zone.ice_wt_pct));
+    writer.out += "\n[[sample.zone]]\n";
+    write_keys(writer, zone_keys(), zone);
   }
-  return out;
 }
 
 }  // namespace
@@ -2261,7 +2512,7 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
     write_tool(writer, *scenario.tool);
 
   if (scenario.sample) {
-    out += resolved_sample_toml(*scenario.sample);
+    write_sample(writer, *scenario.sample);
     return out;
   }
 
@@ -2302,11 +2553,20 @@ std::string hashed_toml(const Scenario& scenario) {
 
 std::vector<SectionDoc> scenario_key_docs() {
   return {
-      key_docs("simulation", simulation_keys()),   key_docs("simulation.sleep", sleep_keys()),
-      key_docs("output", output_keys()),           key_docs("material", material_keys()),
-      key_docs("interaction", interaction_keys()), key_docs("tool", tool_keys()),
-      key_docs("tool.auger", auger_keys()),        key_docs("tool.rod", rod_keys()),
-      key_docs("drilling", drilling_keys()),       key_docs("ice", ice_keys()),
+      key_docs("`[simulation]`", simulation_keys()),
+      key_docs("`[simulation.sleep]`", sleep_keys()),
+      key_docs("`[output]`", output_keys()),
+      key_docs("`[[material]]`", material_keys()),
+      key_docs("`[[interaction]]`", interaction_keys()),
+      key_docs("`[tool]`", tool_keys()),
+      key_docs("`[tool.auger]`", auger_keys()),
+      key_docs("`[tool.rod]`", rod_keys()),
+      key_docs("`[drilling]`", drilling_keys()),
+      key_docs("`[ice]`", ice_keys()),
+      key_docs("`[sample]` with `from`", sample_from_keys()),
+      key_docs("`[sample]` without `from`", sample_keys()),
+      key_docs("`[[sample.zone]]`", zone_keys()),
+      key_docs("`[sample.compaction]`", compaction_keys()),
   };
 }
 
