@@ -7,24 +7,17 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cryodrill/scenario/scenario_loader.hpp"
+#include "support/cli.hpp"
 
 namespace cryodrill {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string trim(const std::string& text) {
   const std::size_t begin = text.find_first_not_of(' ');
@@ -79,7 +72,7 @@ std::vector<std::vector<std::string>> docs_rows(const std::string& docs,
 }
 
 TEST(ScenarioKeys, DocsTablesAreTheCodes) {
-  const std::string docs = read_text(fs::path(CRYODRILL_SOURCE_DIR) / "docs" / "scenario.md");
+  const std::string docs = test::read_text(fs::path(CRYODRILL_SOURCE_DIR) / "docs" / "scenario.md");
   ASSERT_FALSE(docs.empty());
   const std::vector<SectionDoc> sections = scenario_key_docs();
   ASSERT_GE(sections.size(), 14u);
