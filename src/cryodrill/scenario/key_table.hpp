@@ -8,7 +8,7 @@
 //
 // A plain key is a field of the section's settings struct: read, checked,
 // written and documented by the table alone. A key that is not (a unit
-// conversion, one of two keys, a list, a sub-table) names its own `read` and
+// conversion such as °C to K, one of two keys, a list, a sub-table) names its own `read` and
 // `write`, and its docs' default and allowed words; a key with neither is
 // read and written by the code of its own section (a sub-table's).
 #pragma once
@@ -42,12 +42,6 @@ struct KeyWriter {
   }
 };
 
-// A temperature the settings keep in K and the file gives in °C.
-template <class S>
-struct CelsiusField {
-  double S::*kelvin;
-};
-
 // A value kept in a struct inside the settings (IceSettings::model.coefficient).
 template <class S, class T>
 using Nested = T& (*)(S&);
@@ -55,8 +49,7 @@ using Nested = T& (*)(S&);
 // The field of a plain key; std::monostate for a key with its own read and write.
 template <class S>
 using KeyField = std::variant<std::monostate, double S::*, int S::*, std::uint64_t S::*, bool S::*,
-                              Vec3 S::*, std::string S::*, CelsiusField<S>, Nested<S, double>,
-                              Nested<S, int>, Nested<S, bool>>;
+                              Vec3 S::*, std::string S::*, Nested<S, double>, Nested<S, bool>>;
 
 // The value a field names in `settings`. Written keys read it from const
 // settings through the non-const accessor, which only forms the reference.
@@ -112,10 +105,6 @@ void read_keys(const TableReader& reader, const std::vector<Key<S>>& keys, S& se
       using Member = decltype(member);
       if constexpr (std::is_same_v<Member, std::monostate>) {
         return;  // read by its own section
-      } else if constexpr (std::is_same_v<Member, CelsiusField<S>>) {
-        if (reader.find(key.name) != nullptr)
-          settings.*member.kelvin =
-              celsius_to_kelvin(reader.number(key.name, 0.0, kAboveAbsoluteZero));
       } else {
         auto& value = field_of(member, settings);
         using Value = std::remove_cvref_t<decltype(value)>;
@@ -145,8 +134,6 @@ std::string key_value(const Key<S>& key, const S& settings) {
     using Member = decltype(member);
     if constexpr (std::is_same_v<Member, std::monostate>) {
       return {};
-    } else if constexpr (std::is_same_v<Member, CelsiusField<S>>) {
-      return format_number(kelvin_to_celsius(settings.*member.kelvin));
     } else {
       const auto& value = field_of(member, const_cast<S&>(settings));
       using Value = std::remove_cvref_t<decltype(value)>;
@@ -184,8 +171,6 @@ std::string key_allowed(const Key<S>& key) {
     using Member = decltype(member);
     if constexpr (std::is_same_v<Member, std::monostate>) {
       return {};
-    } else if constexpr (std::is_same_v<Member, CelsiusField<S>>) {
-      return kAboveAbsoluteZero.range();
     } else {
       using Value = std::remove_cvref_t<decltype(field_of(member, std::declval<S&>()))>;
       if constexpr (std::is_same_v<Value, double>) {
