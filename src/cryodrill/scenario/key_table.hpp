@@ -82,13 +82,24 @@ struct Key {
   std::string_view default_value = {};
   std::string_view allowed = {};
   std::string_view meaning = {};
+  // A table with forms ([[wall]]: type = "plane" or "cylinder"): the form
+  // the key belongs to; empty: every form.
+  std::string_view only_with = {};
 };
 
 template <class S>
-std::vector<std::string_view> key_names(const std::vector<Key<S>>& keys) {
+bool in_form(const Key<S>& key, std::string_view form) {
+  return form.empty() || key.only_with.empty() || key.only_with == form;
+}
+
+// The names of the keys, of one form's when `form` is given.
+template <class S>
+std::vector<std::string_view> key_names(const std::vector<Key<S>>& keys,
+                                        std::string_view form = {}) {
   std::vector<std::string_view> names;
   for (const Key<S>& key : keys)
-    names.push_back(key.name);
+    if (in_form(key, form))
+      names.push_back(key.name);
   return names;
 }
 
@@ -193,11 +204,15 @@ std::string key_allowed(const Key<S>& key) {
 }
 
 // The section's table as docs/scenario.md gives it under the heading that
-// starts with `section`; `defaults` holds the defaults the table shows.
+// starts with `section` (one form's rows when `form` is given); `defaults`
+// holds the defaults the table shows.
 template <class S>
-SectionDoc key_docs(std::string section, const std::vector<Key<S>>& keys, const S& defaults = {}) {
+SectionDoc key_docs(std::string section, const std::vector<Key<S>>& keys,
+                    std::string_view form = {}, const S& defaults = {}) {
   SectionDoc doc{std::move(section), {}};
   for (const Key<S>& key : keys) {
+    if (!in_form(key, form))
+      continue;
     KeyDoc row;
     row.name = fmt::format("`{}`", key.name);
     row.unit = key.unit;

@@ -477,110 +477,362 @@ InteractionSettings read_interaction(const Origins& origins, const toml::table& 
   return interaction;
 }
 
+// [[wall]]: a plane or a vertical cylinder; the type decides which geometry
+// keys are allowed.
+void write_wall_type(const KeyWriter& writer, const WallSettings& wall) {
+  writer.line("type", quote(wall.type == WallType::kPlane ? "plane" : "cylinder"));
+}
+
+void write_point(const KeyWriter& writer, const WallSettings& wall) {
+  if (wall.type == WallType::kPlane)
+    writer.line("point_m", format_vec3(wall.point_m));
+}
+
+// Nonzero, normalised here (left as given when it is already of unit length,
+// so that reloading changes nothing).
+void read_normal(const TableReader& reader, WallSettings& wall) {
+  if (wall.type != WallType::kPlane)
+    return;
+  const Vec3 normal = reader.vec3("normal", wall.normal);
+  const double length2 = norm2(normal);
+  if (length2 == 0.0)
+    fail(reader.origins().where(*reader.find("normal")), reader.key_path("normal"),
+         "must be nonzero");
+  wall.normal = std::abs(length2 - 1.0) <= 1e-12 ? normal : normal * (1.0 / std::sqrt(length2));
+}
+void write_normal(const KeyWriter& writer, const WallSettings& wall) {
+  if (wall.type == WallType::kPlane)
+    writer.line("normal", format_vec3(wall.normal));
+}
+
+void read_wall_center(const TableReader& reader, WallSettings& wall) {
+  const auto center = reader.vec2("center_m", {wall.center_x_m, wall.center_y_m});
+  wall.center_x_m = center[0];
+  wall.center_y_m = center[1];
+}
+void write_wall_center(const KeyWriter& writer, const WallSettings& wall) {
+  if (wall.type == WallType::kCylinder)
+    writer.line("center_m", format_vec2(wall.center_x_m, wall.center_y_m));
+}
+
+void read_wall_radius(const TableReader& reader, WallSettings& wall) {
+  if (wall.type == WallType::kCylinder)
+    wall.radius_m = reader.required_number("radius_m", kPositive);
+}
+void write_wall_radius(const KeyWriter& writer, const WallSettings& wall) {
+  if (wall.type == WallType::kCylinder)
+    writer.line("radius_m", format_number(wall.radius_m));
+}
+
+void write_wall_material_name(const KeyWriter& writer, const WallSettings& wall) {
+  writer.line("material", quote(wall.material));
+}
+
+// Omitted: an adiabatic wall.
+void read_wall_temperature(const TableReader& reader, WallSettings& wall) {
+  if (reader.find("temperature_c") != nullptr)
+    wall.temperature_k = celsius_to_kelvin(reader.number("temperature_c", 0.0, kAboveAbsoluteZero));
+}
+void write_wall_temperature(const KeyWriter& writer, const WallSettings& wall) {
+  if (wall.temperature_k)
+    writer.line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
+}
+
+const std::vector<Key<WallSettings>>& wall_keys() {
+  static const std::vector<Key<WallSettings>> keys = {
+      // Read by read_wall first: it decides the keys allowed.
+      {.name = "type",
+       .unit = "–",
+       .write = write_wall_type,
+       .default_value = "*required*",
+       .allowed = "`\"plane\"` or `\"cylinder\"`",
+       .meaning = "The kind of wall."},
+      {.name = "point_m",
+       .unit = "m",
+       .field = &WallSettings::point_m,
+       .write = write_point,
+       .allowed = "3 numbers (plane only)",
+       .meaning = "A point on the plane.",
+       .only_with = "plane"},
+      {.name = "normal",
+       .unit = "1",
+       .field = &WallSettings::normal,
+       .read = read_normal,
+       .write = write_normal,
+       .allowed = "3 numbers, not all zero (plane only)",
+       .meaning = "Normal pointing towards the particles. The loader normalises it (and leaves "
+                  "it as given if it is already of unit length to within 1e-12).",
+       .only_with = "plane"},
+      {.name = "center_m",
+       .unit = "m",
+       .read = read_wall_center,
+       .write = write_wall_center,
+       .default_value = "`[0.0, 0.0]`",
+       .allowed = "2 numbers `[x, y]` (cylinder only)",
+       .meaning = "Position of the cylinder's vertical axis.",
+       .only_with = "cylinder"},
+      {.name = "radius_m",
+       .unit = "m",
+       .read = read_wall_radius,
+       .write = write_wall_radius,
+       .default_value = "*required* (cylinder only)",
+       .allowed = "> 0",
+       .meaning = "Cylinder radius. The particles are kept inside it.",
+       .only_with = "cylinder"},
+      // Read by read_wall, which knows the materials.
+      {.name = "material",
+       .unit = "–",
+       .write = write_wall_material_name,
+       .default_value = "*required*",
+       .allowed = "a declared material",
+       .meaning = "The wall's material."},
+      {.name = "temperature_c",
+       .unit = "°C",
+       .read = read_wall_temperature,
+       .write = write_wall_temperature,
+       .default_value = "none (adiabatic)",
+       .allowed = "> -273.15",
+       .meaning = "Fixed wall temperature. Omit it for a wall that exchanges no heat."},
+  };
+  return keys;
+}
+
 WallSettings read_wall(const Origins& origins, const toml::table& table, const std::string& path,
                        const std::vector<MaterialSettings>& materials) {
-  // The type decides which geometry keys are allowed.
-  const TableReader type_reader(
-      origins, table, path,
-      {"type", "point_m", "normal", "center_m", "radius_m", "material", "temperature_c"});
+  const auto& keys = wall_keys();
+  const TableReader type_reader(origins, table, path, key_names(keys));
   const std::string type = type_reader.required_choice("type", {"plane", "cylinder"});
   WallSettings wall;
   wall.type = type == "plane" ? WallType::kPlane : WallType::kCylinder;
-  const TableReader reader =
-      wall.type == WallType::kPlane
-          ? TableReader(origins, table, path,
-                        {"type", "point_m", "normal", "material", "temperature_c"},
-                        "for type = \"plane\"")
-          : TableReader(origins, table, path,
-                        {"type", "center_m", "radius_m", "material", "temperature_c"},
-                        "for type = \"cylinder\"");
-
-  if (wall.type == WallType::kPlane) {
-    // A plane: a point on it and a nonzero normal, normalised here (left as
-    // given when it is already of unit length, so that reloading changes nothing).
-    wall.point_m = reader.vec3("point_m", wall.point_m);
-    const Vec3 normal = reader.vec3("normal", wall.normal);
-    const double length2 = norm2(normal);
-    if (length2 == 0.0) {
-      fail(origins.where(*reader.find("normal")), reader.key_path("normal"), "must be nonzero");
-    }
-    wall.normal = std::abs(length2 - 1.0) <= 1e-12 ? normal : normal * (1.0 / std::sqrt(length2));
-  } else {
-    // A vertical cylinder that keeps particles inside.
-    const auto center = reader.vec2("center_m", {wall.center_x_m, wall.center_y_m});
-    wall.center_x_m = center[0];
-    wall.center_y_m = center[1];
-    wall.radius_m = reader.required_number("radius_m", kPositive);
-  }
-
+  const TableReader reader(origins, table, path, key_names(keys, type),
+                           fmt::format("for type = \"{}\"", type));
+  read_keys(reader, keys, wall);
   wall.material = read_material_reference(reader, "material", materials);
-  if (const toml::node* temperature = reader.find("temperature_c")) {
-    wall.temperature_k =
-        to_number(origins, *temperature, reader.key_path("temperature_c"), kAboveAbsoluteZero) +
-        kCelsiusToKelvin;
-  }
   return wall;
+}
+
+// A [particles.generate] region: a vertical cylinder between two heights,
+// or an axis-aligned box. Written as an inline table by write_region.
+void read_region_center(const TableReader& reader, RegionSettings& region) {
+  const auto center = reader.vec2("center_m", {region.center_x_m, region.center_y_m});
+  region.center_x_m = center[0];
+  region.center_y_m = center[1];
+}
+
+void read_cylinder_extent(const TableReader& reader, RegionSettings& region) {
+  region.radius_m = reader.required_number("radius_m", kPositive);
+  region.min_m.z = reader.required_number("z_min_m", kAnyNumber);
+  region.max_m.z = reader.required_number("z_max_m", kAnyNumber);
+  if (!(region.max_m.z > region.min_m.z))
+    fail(reader.origins().where(*reader.find("z_max_m")), reader.key_path("z_max_m"),
+         fmt::format("must be > z_min_m ({})", region.min_m.z));
+}
+
+// max_m > min_m in every component.
+void read_box(const TableReader& reader, RegionSettings& region) {
+  region.min_m = reader.required_vec3("min_m");
+  region.max_m = reader.required_vec3("max_m");
+  const std::array<double, 3> low = {region.min_m.x, region.min_m.y, region.min_m.z};
+  const std::array<double, 3> high = {region.max_m.x, region.max_m.y, region.max_m.z};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!(high[i] > low[i]))
+      fail(reader.origins().where(*reader.find("max_m")),
+           fmt::format("{}[{}]", reader.key_path("max_m"), i),
+           fmt::format("must be > min_m[{}] ({})", i, low[i]));
+  }
+}
+
+const std::vector<Key<RegionSettings>>& region_keys() {
+  static const std::vector<Key<RegionSettings>> keys = {
+      // Read by read_region first: it decides the keys allowed.
+      {.name = "type",
+       .unit = "–",
+       .default_value = "*required*",
+       .allowed = "`\"cylinder\"` or `\"box\"`",
+       .meaning = "The kind of region."},
+      {.name = "center_m",
+       .unit = "m",
+       .read = read_region_center,
+       .default_value = "`[0.0, 0.0]`",
+       .allowed = "2 numbers `[x, y]`",
+       .meaning = "Axis position.",
+       .only_with = "cylinder"},
+      // radius_m, z_min_m and z_max_m, read together (z_max_m above z_min_m).
+      {.name = "radius_m",
+       .unit = "m",
+       .read = read_cylinder_extent,
+       .default_value = "*required*",
+       .allowed = "> 0",
+       .meaning = "Radius.",
+       .only_with = "cylinder"},
+      {.name = "z_min_m",
+       .unit = "m",
+       .default_value = "*required*",
+       .allowed = "a number",
+       .meaning = "Bottom height.",
+       .only_with = "cylinder"},
+      {.name = "z_max_m",
+       .unit = "m",
+       .default_value = "*required*",
+       .allowed = "> `z_min_m`",
+       .meaning = "Top height.",
+       .only_with = "cylinder"},
+      // min_m and max_m, read together.
+      {.name = "min_m",
+       .unit = "m",
+       .read = read_box,
+       .default_value = "*required*",
+       .allowed = "3 numbers",
+       .meaning = "Lower corner.",
+       .only_with = "box"},
+      {.name = "max_m",
+       .unit = "m",
+       .default_value = "*required*",
+       .allowed = "each component > that of `min_m`",
+       .meaning = "Upper corner.",
+       .only_with = "box"},
+  };
+  return keys;
 }
 
 RegionSettings read_region(const Origins& origins, const toml::table& table,
                            const std::string& path) {
-  const TableReader type_reader(
-      origins, table, path,
-      {"type", "center_m", "radius_m", "z_min_m", "z_max_m", "min_m", "max_m"});
+  const auto& keys = region_keys();
+  const TableReader type_reader(origins, table, path, key_names(keys));
   const std::string type = type_reader.required_choice("type", {"cylinder", "box"});
+  const TableReader reader(origins, table, path, key_names(keys, type),
+                           fmt::format("for type = \"{}\"", type));
   RegionSettings region;
-
-  if (type == "cylinder") {
-    // A vertical cylinder between two heights.
-    const TableReader reader(origins, table, path,
-                             {"type", "center_m", "radius_m", "z_min_m", "z_max_m"},
-                             "for type = \"cylinder\"");
-    region.type = RegionType::kCylinder;
-    const auto center = reader.vec2("center_m", {region.center_x_m, region.center_y_m});
-    region.center_x_m = center[0];
-    region.center_y_m = center[1];
-    region.radius_m = reader.required_number("radius_m", kPositive);
-    region.min_m.z = reader.required_number("z_min_m", kAnyNumber);
-    region.max_m.z = reader.required_number("z_max_m", kAnyNumber);
-    if (!(region.max_m.z > region.min_m.z)) {
-      fail(origins.where(*reader.find("z_max_m")), reader.key_path("z_max_m"),
-           fmt::format("must be > z_min_m ({})", region.min_m.z));
-    }
-  } else {
-    // An axis-aligned box, max_m > min_m in every component.
-    const TableReader reader(origins, table, path, {"type", "min_m", "max_m"},
-                             "for type = \"box\"");
-    region.type = RegionType::kBox;
-    region.min_m = reader.required_vec3("min_m");
-    region.max_m = reader.required_vec3("max_m");
-    const std::array<double, 3> low = {region.min_m.x, region.min_m.y, region.min_m.z};
-    const std::array<double, 3> high = {region.max_m.x, region.max_m.y, region.max_m.z};
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!(high[i] > low[i])) {
-        fail(origins.where(*reader.find("max_m")),
-             fmt::format("{}[{}]", reader.key_path("max_m"), i),
-             fmt::format("must be > min_m[{}] ({})", i, low[i]));
-      }
-    }
-  }
+  region.type = type == "cylinder" ? RegionType::kCylinder : RegionType::kBox;
+  for (const Key<RegionSettings>& key : keys)
+    if (key.read != nullptr && in_form(key, type))
+      key.read(reader, region);
   return region;
+}
+
+// [particles.generate]
+void read_count(const TableReader& reader, GenerateSettings& generate) {
+  generate.count = static_cast<int>(reader.required_integer("count", 1, kIntMax));
+}
+void read_generate_temperature(const TableReader& reader, GenerateSettings& generate) {
+  generate.temperature_k =
+      reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
+}
+void write_generate_temperature(const KeyWriter& writer, const GenerateSettings& generate) {
+  writer.line("temperature_c", format_number(kelvin_to_celsius(generate.temperature_k)));
+}
+void write_generate_material(const KeyWriter& writer, const GenerateSettings& generate) {
+  writer.line("material", quote(generate.material));
+}
+void write_region(const KeyWriter& writer, const GenerateSettings& generate) {
+  const RegionSettings& region = generate.region;
+  if (region.type == RegionType::kCylinder)
+    writer.line("region", fmt::format("{{ type = \"cylinder\", center_m = {}, radius_m = {}, "
+                                      "z_min_m = {}, z_max_m = {} }}",
+                                      format_vec2(region.center_x_m, region.center_y_m),
+                                      format_number(region.radius_m), format_number(region.min_m.z),
+                                      format_number(region.max_m.z)));
+  else
+    writer.line("region", fmt::format("{{ type = \"box\", min_m = {}, max_m = {} }}",
+                                      format_vec3(region.min_m), format_vec3(region.max_m)));
+}
+
+const std::vector<Key<GenerateSettings>>& generate_keys() {
+  static const std::vector<Key<GenerateSettings>> keys = {
+      {.name = "count",
+       .unit = "1",
+       .field = &GenerateSettings::count,
+       .integers = {.min = 1, .max = kIntMax},
+       .read = read_count,
+       .default_value = "*required*",
+       .meaning = "Number of particles."},
+      {.name = "diameter_m",
+       .unit = "m",
+       .field = &GenerateSettings::diameter_m,
+       .bounds = kPositive,
+       .meaning = "Particle diameter."},
+      // Read by read_generate, which knows the materials.
+      {.name = "material",
+       .unit = "–",
+       .write = write_generate_material,
+       .default_value = "*required*",
+       .allowed = "a declared material",
+       .meaning = "The particles' material."},
+      {.name = "temperature_c",
+       .unit = "°C",
+       .read = read_generate_temperature,
+       .write = write_generate_temperature,
+       .default_value = "`-196.0`",
+       .allowed = "> -273.15",
+       .meaning = "Initial temperature."},
+      {.name = "seed",
+       .unit = "1",
+       .field = &GenerateSettings::seed,
+       .integers = {.min = 0, .max = kInt64Max},
+       .meaning = "Random seed for placement. The same seed gives the same bed."},
+      // Read by read_generate.
+      {.name = "region",
+       .unit = "table",
+       .write = write_region,
+       .default_value = "*required*",
+       .allowed = "see below",
+       .meaning = "Where the particles are placed. It can be an inline table or "
+                  "`[particles.generate.region]`."},
+  };
+  return keys;
 }
 
 GenerateSettings read_generate(const Origins& origins, const toml::table& table,
                                const std::string& path,
                                const std::vector<MaterialSettings>& materials) {
-  const TableReader reader(origins, table, path,
-                           {"count", "diameter_m", "material", "temperature_c", "seed", "region"});
+  const auto& keys = generate_keys();
+  const TableReader reader(origins, table, path, key_names(keys));
   GenerateSettings generate;
-  generate.count = static_cast<int>(reader.required_integer("count", 1, kIntMax));
-  generate.diameter_m = reader.number("diameter_m", generate.diameter_m, kPositive);
+  read_keys(reader, keys, generate);
   generate.material = read_material_reference(reader, "material", materials);
-  generate.temperature_k =
-      reader.number("temperature_c", -196.0, kAboveAbsoluteZero) + kCelsiusToKelvin;
-  generate.seed = static_cast<std::uint64_t>(reader.integer("seed", 1, 0, kInt64Max));
   generate.region =
       read_region(origins, reader.required_subtable("region"), reader.key_path("region"));
   return generate;
+}
+
+// [particles]: both keys read by read_particles.
+void write_csv(const KeyWriter& writer, const ParticleSourceSettings& particles) {
+  if (!particles.generate)
+    writer.line("csv", quote(particles.csv.string()));
+}
+
+const std::vector<Key<ParticleSourceSettings>>& particles_keys() {
+  static const std::vector<Key<ParticleSourceSettings>> keys = {
+      {.name = "csv",
+       .unit = "path",
+       .write = write_csv,
+       .default_value = "none",
+       .allowed = "an existing file",
+       .meaning =
+           "A particle CSV, relative to the scenario file's folder (stored as an absolute "
+           "path). It needs a header row with the columns "
+           "`x_m,y_m,z_m,radius_m,temperature_c,material`, and may add "
+           "`vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s`; see "
+           "`src/cryodrill/io/particle_csv.hpp`. Read and checked at load: every value finite, "
+           "coordinates within 1000 m, radius in (0, 1] m, speeds up to 50 m/s, spins up to 1e6 "
+           "rad/s, every material declared, and no two particles overlapping by more than 50 % "
+           "of the smaller radius (a duplicated row)."},
+      {.name = "generate",
+       .unit = "table",
+       .default_value = "none",
+       .allowed = "see below",
+       .meaning = "Particles placed at random in a region."},
+  };
+  return keys;
+}
+
+void write_particles(const KeyWriter& writer, const ParticleSourceSettings& particles) {
+  writer.out += "\n[particles]\n";
+  if (particles.generate) {
+    writer.out += "\n[particles.generate]\n";
+    write_keys(writer, generate_keys(), *particles.generate);
+  }
+  write_keys(writer, particles_keys(), particles);
 }
 
 // [particles]: exactly one of csv = "path" and [particles.generate].
@@ -2238,7 +2490,7 @@ Scenario read_scenario(const Origins& origins, const toml::table& root,
 
   // [particles], then the pairs that touch.
   const TableReader particles(origins, reader.required_subtable("particles"), "particles",
-                              {"csv", "generate"});
+                              key_names(particles_keys()));
   Place particle_place;
   scenario.particles = read_particles(particles, base_dir, scenario.materials, particle_place);
   check_touching_pairs(scenario, particle_place, wall_places, tool_place);
@@ -2459,9 +2711,6 @@ namespace {
 
 std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
   std::string out;
-  const auto line = [&](std::string_view key, const std::string& value) {
-    out += fmt::format("{} = {}\n", key, value);
-  };
 
   // A comment naming the source, with control characters made harmless.
   std::string source = scenario.source.string();
@@ -2491,18 +2740,7 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
 
   for (const WallSettings& wall : scenario.walls) {
     out += "\n[[wall]]\n";
-    if (wall.type == WallType::kPlane) {
-      line("type", quote("plane"));
-      line("point_m", format_vec3(wall.point_m));
-      line("normal", format_vec3(wall.normal));
-    } else {
-      line("type", quote("cylinder"));
-      line("center_m", format_vec2(wall.center_x_m, wall.center_y_m));
-      line("radius_m", format_number(wall.radius_m));
-    }
-    line("material", quote(wall.material));
-    if (wall.temperature_k)
-      line("temperature_c", format_number(kelvin_to_celsius(*wall.temperature_k)));
+    write_keys(writer, wall_keys(), wall);
   }
 
   out += "\n[ice]\n";
@@ -2516,28 +2754,7 @@ std::string resolved_toml_text(const Scenario& scenario, bool with_pacing) {
     return out;
   }
 
-  out += "\n[particles]\n";
-  if (const auto& generate = scenario.particles.generate) {
-    out += "\n[particles.generate]\n";
-    line("count", fmt::format("{}", generate->count));
-    line("diameter_m", format_number(generate->diameter_m));
-    line("material", quote(generate->material));
-    line("temperature_c", format_number(kelvin_to_celsius(generate->temperature_k)));
-    line("seed", fmt::format("{}", generate->seed));
-    const RegionSettings& region = generate->region;
-    if (region.type == RegionType::kCylinder) {
-      line("region", fmt::format("{{ type = \"cylinder\", center_m = {}, radius_m = {}, "
-                                 "z_min_m = {}, z_max_m = {} }}",
-                                 format_vec2(region.center_x_m, region.center_y_m),
-                                 format_number(region.radius_m), format_number(region.min_m.z),
-                                 format_number(region.max_m.z)));
-    } else {
-      line("region", fmt::format("{{ type = \"box\", min_m = {}, max_m = {} }}",
-                                 format_vec3(region.min_m), format_vec3(region.max_m)));
-    }
-  } else {
-    line("csv", quote(scenario.particles.csv.string()));
-  }
+  write_particles(writer, scenario.particles);
   return out;
 }
 
@@ -2567,6 +2784,12 @@ std::vector<SectionDoc> scenario_key_docs() {
       key_docs("`[sample]` without `from`", sample_keys()),
       key_docs("`[[sample.zone]]`", zone_keys()),
       key_docs("`[sample.compaction]`", compaction_keys()),
+      key_docs("`[[wall]]`", wall_keys()),
+      key_docs("`[particles]`", particles_keys()),
+      key_docs("`[particles.generate]`", generate_keys()),
+      key_docs("`[particles.generate.region]` with `type = \"cylinder\"`", region_keys(),
+               "cylinder"),
+      key_docs("`[particles.generate.region]` with `type = \"box\"`", region_keys(), "box"),
   };
 }
 
