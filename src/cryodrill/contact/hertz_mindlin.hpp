@@ -35,6 +35,25 @@ struct ContactKinematics {
   double effective_mass = 0.0;     // kg, m* = m_i m_j/(m_i + m_j); the particle mass for a wall
 };
 
+// A sphere (radius, mass, centre velocity, spin) against a body of infinite
+// radius and mass (a wall, the tool) whose surface moves at
+// `surface_velocity` at the contact point and spins at `body_spin`. The
+// contact point lies on the body's surface, radius - overlap from the centre
+// (where two spheres meet in the middle of their overlap instead).
+[[gnu::always_inline]] inline ContactKinematics sphere_on_body(
+    const Vec3& normal, double overlap, double radius, double mass, const Vec3& velocity,
+    const Vec3& angular_velocity, const Vec3& surface_velocity, const Vec3& body_spin) {
+  const double arm = radius - overlap;
+  ContactKinematics c;
+  c.normal = normal;
+  c.overlap = overlap;
+  c.relative_velocity = velocity - surface_velocity - cross(arm * angular_velocity, normal);
+  c.relative_angular_velocity = angular_velocity - body_spin;
+  c.effective_radius = radius;
+  c.effective_mass = mass;
+  return c;
+}
+
 struct ContactResult {
   Vec3 force;                         // N, on body i (body j receives -force)
   Vec3 tangential_force;              // N, the tangential part of force (for the torques)

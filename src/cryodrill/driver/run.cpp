@@ -402,10 +402,11 @@ std::string RunSession::header_line() const {
                 : "";
   const std::string scaled = scale_ != 1.0 ? fmt::format(", time scale S = {}", scale_) : "";
   const std::string from = resumed_ ? fmt::format(", resumed at {:.6g} s", now()) : "";
+  const int threads = omp_get_max_threads();
   return fmt::format(
-      "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} threads",
+      "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} thread{}",
       sim().particles().size(), sim().time_step(), std::ceil(end_s_ / scale_ / sim().time_step()),
-      end_s_, drilled, scaled, from, omp_get_max_threads());
+      end_s_, drilled, scaled, from, threads, threads == 1 ? "" : "s");
 }
 
 RunReport RunSession::run() {

@@ -649,15 +649,10 @@ void Simulation::compute_contacts() {
           wall_conductance_[slot] = 0.0;
           continue;
         }
-        ContactKinematics c;
-        c.normal = t.normal;
-        c.overlap = t.overlap;
         const double arm = p.radius[i] - t.overlap;
-        c.relative_velocity =
-            p.velocity[i] - wall.velocity - cross(arm * p.angular_velocity[i], c.normal);
-        c.relative_angular_velocity = p.angular_velocity[i];
-        c.effective_radius = p.radius[i];
-        c.effective_mass = p.mass[i];
+        const ContactKinematics c =
+            sphere_on_body(t.normal, t.overlap, p.radius[i], p.mass[i], p.velocity[i],
+                           p.angular_velocity[i], wall.velocity, Vec3{});
         const PairConstants& pair_constants = materials_.pair(p.material[i], wall.material);
         const ContactResult r = hertz_mindlin(c, pair_constants, wall_tangential_[slot], dt);
         wall_tangential_[slot] = r.tangential_displacement;
@@ -827,16 +822,12 @@ void Simulation::add_tool_contacts(std::size_t i, const ToolFrame& frame, ToolSc
   for (std::size_t k = 0; k < scratch.contacts.size(); ++k) {
     const MeshContact& contact = scratch.contacts[k];
     const ToolSlotMatch& match = scratch.matches[k];
-    ContactKinematics c;
-    c.normal = frame.direction_to_world(contact.normal);
-    c.overlap = contact.overlap;
+    const Vec3 normal = frame.direction_to_world(contact.normal);
     const double arm = radius - contact.overlap;
-    const Vec3 point = p.position[i] - arm * c.normal;
-    c.relative_velocity = p.velocity[i] - tool_surface_velocity(pose, point) -
-                          cross(arm * p.angular_velocity[i], c.normal);
-    c.relative_angular_velocity = p.angular_velocity[i] - tool_spin;
-    c.effective_radius = radius;
-    c.effective_mass = p.mass[i];
+    const Vec3 point = p.position[i] - arm * normal;
+    const ContactKinematics c =
+        sphere_on_body(normal, contact.overlap, radius, p.mass[i], p.velocity[i],
+                       p.angular_velocity[i], tool_surface_velocity(pose, point), tool_spin);
     const Vec3 history = match.continues ? tool_tangential_[base + match.slot] : Vec3{};
     const ContactResult r = hertz_mindlin(c, pair_constants, history, time_step_);
     p.force[i] += r.force;
