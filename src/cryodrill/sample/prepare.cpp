@@ -45,20 +45,6 @@ constexpr double kPistonLowest = 0.25;
 // The piston is the preparation's third wall, after the floor and the cylinder.
 constexpr std::size_t kPiston = 2;
 
-std::vector<Wall> container_walls(const SampleSettings& sample, const MaterialTable& materials) {
-  Wall floor;
-  floor.shape = WallShape::kPlane;
-  floor.point = {0.0, 0.0, 0.0};
-  floor.normal = {0.0, 0.0, 1.0};
-  floor.material = materials.find(sample.wall_material);
-  Wall cylinder;
-  cylinder.shape = WallShape::kCylinder;
-  cylinder.point = {0.0, 0.0, 0.0};
-  cylinder.radius = sample.container_radius_m;
-  cylinder.material = floor.material;
-  return {floor, cylinder};
-}
-
 Wall piston_wall(const SampleSettings& sample, const MaterialTable& materials, double height) {
   Wall piston;
   piston.shape = WallShape::kPlane;
@@ -183,6 +169,21 @@ void add_stage_seconds(SampleReport& report, const Simulation& sim) {
 
 }  // namespace
 
+std::vector<WallSettings> container_wall_settings(const SampleSettings& sample) {
+  WallSettings floor;
+  floor.type = WallType::kPlane;
+  floor.point_m = {0.0, 0.0, 0.0};
+  floor.normal = {0.0, 0.0, 1.0};
+  floor.material = sample.wall_material;
+  WallSettings cylinder;
+  cylinder.type = WallType::kCylinder;
+  cylinder.center_x_m = 0.0;
+  cylinder.center_y_m = 0.0;
+  cylinder.radius_m = sample.container_radius_m;
+  cylinder.material = sample.wall_material;
+  return {floor, cylinder};
+}
+
 PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& options) {
   if (!scenario.sample || !scenario.sample->from.empty())
     throw std::invalid_argument(fmt::format(
@@ -246,7 +247,7 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   };
 
   // Settle in the container, the piston parked above.
-  std::vector<Wall> walls = container_walls(sample, materials);
+  std::vector<Wall> walls = build_walls(container_wall_settings(sample), materials);
   walls.push_back(piston_wall(sample, materials, highest_top(store) + kPistonPark * largest));
   // Sleeping is an acceleration of drilling runs: the preparation moves every
   // particle (and the sample cache's hash leaves [simulation.sleep] out).

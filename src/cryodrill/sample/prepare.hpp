@@ -87,6 +87,13 @@ struct PreparedSample {
 // Throws SampleError (bed_filling.hpp) when it cannot.
 PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& options = {});
 
+// The sample's container: the floor z = 0 and the vertical cylinder of
+// container_radius_m around the z axis, both of wall_material and adiabatic.
+// The preparation presses the bed in these walls, and a run on the prepared
+// sample drills inside the same ones (sample/sample_cache.hpp), so that its
+// particles keep their wall contacts (sample/sample_loading.cpp).
+std::vector<WallSettings> container_wall_settings(const SampleSettings& sample);
+
 // Writes the checkpoint (label "prepare", header hash report.settings_hash),
 // its SAMPLE.ckpt.zones.csv and sample_report.json beside it.
 void write_prepared_sample(const std::filesystem::path& checkpoint, const PreparedSample& sample,

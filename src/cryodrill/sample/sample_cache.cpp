@@ -81,14 +81,7 @@ Scenario with_prepared_sample(const Scenario& scenario, const std::filesystem::p
   started.sample->from = checkpoint;
   for (const SampleZoneSettings& zone : sample.zones)
     started.sample->zone_ice_wt_pct.push_back(zone.ice_wt_pct);
-  WallSettings floor;
-  floor.type = WallType::kPlane;
-  floor.material = sample.wall_material;
-  WallSettings container;
-  container.type = WallType::kCylinder;
-  container.radius_m = sample.container_radius_m;
-  container.material = sample.wall_material;
-  started.walls = {floor, container};
+  started.walls = container_wall_settings(sample);
   return started;
 }
 

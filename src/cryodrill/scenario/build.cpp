@@ -34,9 +34,10 @@ MaterialTable build_material_table(const Scenario& scenario) {
   return table;
 }
 
-std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& materials) {
+std::vector<Wall> build_walls(const std::vector<WallSettings>& settings,
+                              const MaterialTable& materials) {
   std::vector<Wall> walls;
-  for (const WallSettings& s : scenario.walls) {
+  for (const WallSettings& s : settings) {
     Wall w;
     w.material = materials.find(s.material);
     w.temperature = s.temperature_k;
@@ -52,6 +53,10 @@ std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& mat
     walls.push_back(w);
   }
   return walls;
+}
+
+std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& materials) {
+  return build_walls(scenario.walls, materials);
 }
 
 ParticleStore build_particles(const Scenario& scenario, const MaterialTable& materials) {

@@ -10,6 +10,8 @@
 namespace cryodrill {
 
 MaterialTable build_material_table(const Scenario& scenario);
+std::vector<Wall> build_walls(const std::vector<WallSettings>& walls,
+                              const MaterialTable& materials);
 std::vector<Wall> build_walls(const Scenario& scenario, const MaterialTable& materials);
 ParticleStore build_particles(const Scenario& scenario, const MaterialTable& materials);
 SimulationConfig simulation_config(const Scenario& scenario);
