@@ -78,7 +78,8 @@ DrillingRun::DrillingRun(Simulation simulation, ToolBody tool, const DrillingSet
   state_.soil_surface_m = soil_surface_height();
   state_.torque_nm =
       settings_.torque_source == TorqueSource::kDem ? 0.0 : prescribed_torque_nm(0.0);
-  state_.power_w = state_.torque_nm * std::abs(omega_) / settings_.time_scale;
+  state_.power_w =
+      TimeScale{settings_.time_scale}.physical_power_w(state_.torque_nm, std::abs(omega_));
 
   // Output tables and their first rows.
   if (!output_dir.empty())
@@ -239,8 +240,7 @@ void DrillingRun::step_rod() {
   const double torque = settings_.torque_source == TorqueSource::kDem
                             ? dem_torque
                             : mean_prescribed_torque(std::max(rod_time_, 0.0), now);
-  // At the physical rpm: omega / S under time scaling.
-  const double power = torque * std::abs(omega_) / settings_.time_scale;
+  const double power = TimeScale{settings_.time_scale}.physical_power_w(torque, std::abs(omega_));
 
   // Buried elements: the whole span below the local soil surface.
   const double tip = simulation_.tool()->pose.tip_height_m;
@@ -325,12 +325,12 @@ DrillingEnergy DrillingRun::energy() const {
   energy.walls_j = simulation_.wall_heat_j() - initial_wall_heat_j_;
   energy.tool_stored_j = rod_.stored_heat_change_j();
   energy.soil_stored_j = simulation_.diagnostics().heat_content_j - initial_soil_heat_j_;
-  // Physical energies: x S under time scaling (heat capacities are / S).
-  const double scale = settings_.time_scale;
+  // Physical energies.
+  const TimeScale scale{settings_.time_scale};
   for (double* e :
        {&energy.source_j, &energy.soil_exchange_j, &energy.environment_j, &energy.tool_heat_j,
         &energy.walls_j, &energy.tool_stored_j, &energy.soil_stored_j})
-    *e *= scale;
+    *e = scale.physical_energy_j(*e);
   energy.balance_error_j = energy.source_j + energy.environment_j + energy.walls_j -
                            (energy.tool_stored_j + energy.soil_stored_j);
   return energy;

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "cryodrill/io/csv_table.hpp"
+#include "cryodrill/math/time_scale.hpp"
 #include "cryodrill/scenario/drilling_settings.hpp"
 #include "cryodrill/sim/simulation.hpp"
 #include "cryodrill/thermal/tool_rod.hpp"
@@ -103,7 +104,7 @@ class DrillingRun {
   double time() const { return simulation_.time() - start_time_; }
   // The physical time it stands for: time() x the time scale S. The CSV
   // rows, their intervals and energy() are physical.
-  double physical_time() const { return settings_.time_scale * time(); }
+  double physical_time() const { return TimeScale{settings_.time_scale}.physical_time_s(time()); }
   // End of the feed, and of the run (feed end + keep_going_s), run time s.
   double feed_end_s() const { return feed_end_; }
   double end_time_s() const { return feed_end_ + settings_.keep_going_s; }

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/math/time_scale.hpp"
 #include "cryodrill/mesh/auger.hpp"
 #include "cryodrill/mesh/stl.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
@@ -128,17 +129,17 @@ DrillingRun build_drilling_run(const Scenario& scenario, const std::filesystem::
   ToolBody tool(tool_mesh(settings), material, rod.element_length_m,
                 static_cast<std::size_t>(rod.element_count));
 
-  // Time scaling (DESIGN.md 1.6): the mechanics S times faster, the rod's
-  // heat capacity / S (the particles' is divided in the material table).
+  // Time scaling: the mechanics S times faster, the rod's heat capacity / S
+  // (the particles' is divided in the material table).
   DrillingSettings drive = settings.drive;
-  const double scale = scenario.simulation.time_scale;
-  drive.time_scale = scale;
-  drive.rotation_rpm *= scale;
-  drive.feed_m_s *= scale;
-  drive.keep_going_s /= scale;
-  drive.rod.heat_capacity_j_kgk /= scale;
+  const TimeScale scale{scenario.simulation.time_scale};
+  drive.time_scale = scale.s;
+  drive.rotation_rpm = scale.simulation_rate(drive.rotation_rpm);
+  drive.feed_m_s = scale.simulation_rate(drive.feed_m_s);
+  drive.keep_going_s = scale.simulation_time_s(drive.keep_going_s);
+  drive.rod.heat_capacity_j_kgk = scale.simulation_heat_capacity(drive.rod.heat_capacity_j_kgk);
   for (TorquePoint& point : drive.torque_series)
-    point.time_s /= scale;
+    point.time_s = scale.simulation_time_s(point.time_s);
   if (!settings.start_tip_height_given) {
     const double top = highest_particle_top(simulation.particles(), drive.axis_x_m, drive.axis_y_m,
                                             tool.bounding_radius_m() + drive.surface_margin_m);

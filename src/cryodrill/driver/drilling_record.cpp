@@ -113,7 +113,7 @@ json DrillingRecord::summary(const DrillingRun& run) const {
   json j;
   j["time_s"] = run.physical_time();
   j["depth_mm"] = 1e3 * run.state().depth_m;
-  j["feed_end_s"] = run.settings().time_scale * run.feed_end_s();
+  j["feed_end_s"] = TimeScale{run.settings().time_scale}.physical_time_s(run.feed_end_s());
   json tmps = json::object();
   const std::vector<std::size_t>& elements = run.settings().measurement_elements;
   for (std::size_t k = 0; k < elements.size(); ++k)

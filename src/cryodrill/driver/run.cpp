@@ -22,6 +22,7 @@
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/io/particle_csv.hpp"
 #include "cryodrill/io/vtk_writer.hpp"
+#include "cryodrill/math/time_scale.hpp"
 #include "cryodrill/mesh/plane_section.hpp"
 #include "cryodrill/plot/run_figures.hpp"
 #include "cryodrill/sample/sample_loading.hpp"
@@ -241,7 +242,7 @@ class RunSession {
   Simulation& sim() { return drilling_ ? drilling_->mutable_simulation() : *bed_; }
   const Simulation& sim() const { return drilling_ ? drilling_->simulation() : *bed_; }
   // Physical run time: 0 at the run's start, the simulation's time x S.
-  double now() const { return scale_ * (sim().time() - start_time_); }
+  double now() const { return scale_.physical_time_s(sim().time() - start_time_); }
   // A drilling run ends at a heat update, where rod and soil agree.
   bool done() const { return now() >= end_s_ && (!drilling_ || drilling_->at_heat_update()); }
   // A drilling run's checkpoint is taken at the last heat update before its
@@ -281,7 +282,7 @@ class RunSession {
   ParticleLabels labels_;
   std::optional<IceInventory> ice_;
 
-  double scale_ = 1.0;       // simulation.time_scale
+  TimeScale scale_;          // simulation.time_scale
   double start_time_ = 0.0;  // the simulation's time at the run's start
   double end_s_ = 0.0;       // physical time at which the run ends
   int steps_since_heat_ = 0;
@@ -323,7 +324,7 @@ RunSession::RunSession(const Scenario& scenario, const RunOptions& options,
   session_first_step_ = sim().step_count();
   start_wall_ = omp_get_wtime();
   last_checkpoint_wall_ = start_wall_;
-  const double line_interval = std::max(end_s_ / 20.0, scale_ * sim().time_step());
+  const double line_interval = std::max(end_s_ / 20.0, scale_.physical_time_s(sim().time_step()));
   progress_.emplace(dir_, options_.progress, options_.progress_is_terminal,
                     scenario_.output.progress_every_wall_s, line_interval, loop_.progress,
                     start_wall_);
@@ -350,11 +351,11 @@ void RunSession::build(const std::optional<SimulationSnapshot>& resumed, const j
   if (resumed_)
     ice_->restore(saved.at("ice").get<std::vector<double>>());
 
-  scale_ = scenario_.simulation.time_scale;
+  scale_ = TimeScale{scenario_.simulation.time_scale};
   start_time_ = drilling_ ? sim().time() - drilling_->time() : 0.0;
   end_s_ = scenario_.simulation.duration_s;
   if (drilling_) {
-    end_s_ = scale_ * drilling_->end_time_s();
+    end_s_ = scale_.physical_time_s(drilling_->end_time_s());
     if (scenario_.tool->stop_at_s > 0.0)
       end_s_ = std::min(end_s_, scenario_.tool->stop_at_s);
   }
@@ -389,24 +390,26 @@ void RunSession::judge_flow() {
         "> {}: flights at {:.3g} m/s in soil {:.3g} m deep){}\n",
         flow_->inertial_number, kQuasiStaticInertialNumber, flow_->tip_speed_m_s,
         drilling_->settings().start_tip_height_m - final_tip_height(drilling_->settings()),
-        scale_ > 1.0 ? "; the time scale speeds the mechanics up, so results depend on it: "
-                       "compare with a smaller simulation.time_scale"
-                     : "");
+        scale_.s > 1.0 ? "; the time scale speeds the mechanics up, so results depend on it: "
+                         "compare with a smaller simulation.time_scale"
+                       : "");
 }
 
 std::string RunSession::header_line() const {
   const std::string drilled =
-      drilling_ ? fmt::format(" (drilling {:.1f} mm)",
-                              1e3 * drilling_->settings().feed_m_s *
-                                  std::min(end_s_ / scale_, drilling_->feed_end_s()))
-                : "";
-  const std::string scaled = scale_ != 1.0 ? fmt::format(", time scale S = {}", scale_) : "";
+      drilling_
+          ? fmt::format(" (drilling {:.1f} mm)",
+                        1e3 * drilling_->settings().feed_m_s *
+                            std::min(scale_.simulation_time_s(end_s_), drilling_->feed_end_s()))
+          : "";
+  const std::string scaled = scale_.s != 1.0 ? fmt::format(", time scale S = {}", scale_.s) : "";
   const std::string from = resumed_ ? fmt::format(", resumed at {:.6g} s", now()) : "";
   const int threads = omp_get_max_threads();
   return fmt::format(
       "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} thread{}",
-      sim().particles().size(), sim().time_step(), std::ceil(end_s_ / scale_ / sim().time_step()),
-      end_s_, drilled, scaled, from, threads, threads == 1 ? "" : "s");
+      sim().particles().size(), sim().time_step(),
+      std::ceil(scale_.simulation_time_s(end_s_) / sim().time_step()), end_s_, drilled, scaled,
+      from, threads, threads == 1 ? "" : "s");
 }
 
 RunReport RunSession::run() {
@@ -460,7 +463,8 @@ void RunSession::step() {
   }
   ++steps_since_heat_;
   if (sim().steps_since_heat() == 0) {  // over the interval just ended, in physical time
-    ice_->update(sim().particles(), scale_ * steps_since_heat_ * sim().time_step());
+    // The physical time since the last heat update.
+    ice_->update(sim().particles(), scale_.s * steps_since_heat_ * sim().time_step());
     steps_since_heat_ = 0;
   }
 }
@@ -548,11 +552,11 @@ ProgressRecord RunSession::standing(double wall_s, const char* state) const {
 // before the session has run kEtaAfterWallS and kEtaAfterFraction of the run.
 std::optional<double> RunSession::eta_s(double wall_s) const {
   const double fraction = end_s_ > 0.0 ? std::min(now() / end_s_, 1.0) : 1.0;
-  const double start_fraction =
-      end_s_ > 0.0
-          ? std::min(scale_ * (session_first_step_ - loop_.first_step) * sim().time_step() / end_s_,
-                     1.0)
-          : 0.0;
+  const double start_fraction = end_s_ > 0.0
+                                    ? std::min(scale_.s * (session_first_step_ - loop_.first_step) *
+                                                   sim().time_step() / end_s_,
+                                               1.0)
+                                    : 0.0;
   if (progress_->elapsed_s(wall_s) < options_.eta_after_wall_s ||
       fraction - start_fraction < kEtaAfterFraction)
     return std::nullopt;
@@ -568,7 +572,8 @@ std::optional<double> RunSession::eta_s(double wall_s) const {
 FloorPath RunSession::floor_path() const {
   FloorPath path;
   const double dt = sim().time_step();
-  path.steps = static_cast<std::uint64_t>(std::ceil(std::max(end_s_ - now(), 0.0) / scale_ / dt));
+  path.steps = static_cast<std::uint64_t>(
+      std::ceil(scale_.simulation_time_s(std::max(end_s_ - now(), 0.0)) / dt));
   if (!drilling_ || drilling_->settings().domain_below_tip_m <= 0.0)
     return path;
   const double below = drilling_->settings().domain_below_tip_m;
@@ -637,7 +642,7 @@ json RunSession::summary(const RunReport& report) const {
   summary["steps"] = report.steps;
   summary["time_step_s"] = sim().time_step();
   summary["simulated_s"] = now();  // physical
-  summary["time_scale"] = scale_;
+  summary["time_scale"] = scale_.s;
   summary["threads"] = omp_get_max_threads();
   summary["wall_time_s"] = report.wall_time_s;
   summary["resumed"] = resumed_;
@@ -653,7 +658,7 @@ json RunSession::summary(const RunReport& report) const {
   if (flow_)
     summary["flow_at_tool"] = {
         {"tip_speed_m_s", flow_->tip_speed_m_s},
-        {"tip_speed_physical_m_s", flow_->tip_speed_m_s / scale_},
+        {"tip_speed_physical_m_s", scale_.physical_rate(flow_->tip_speed_m_s)},
         {"particle_diameter_m", flow_->diameter_m},
         {"pressure_at_final_depth_pa", flow_->pressure_pa},
         {"inertial_number", flow_->inertial_number},

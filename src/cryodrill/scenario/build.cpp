@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cryodrill/io/particle_csv.hpp"
+#include "cryodrill/math/time_scale.hpp"
 #include "cryodrill/particles/random_insertion.hpp"
 
 namespace cryodrill {
@@ -19,12 +20,12 @@ MaterialTable build_material_table(const Scenario& scenario) {
     m.poisson_ratio = s.poisson_ratio;
     m.conductivity_w_mk = s.conductivity_w_mk;
     m.conduction_shear_modulus_pa = s.conduction_shear_modulus_pa;
-    // Time scaling: every heat capacity divided by S (DESIGN.md 1.6).
-    const double scale = scenario.simulation.time_scale;
-    m.heat_capacity.constant_j_kgk = s.heat_capacity_j_kgk / scale;
+    // Time scaling: every heat capacity divided by S.
+    const TimeScale scale{scenario.simulation.time_scale};
+    m.heat_capacity.constant_j_kgk = scale.simulation_heat_capacity(s.heat_capacity_j_kgk);
     m.heat_capacity.table = s.heat_capacity_table_k;
     for (auto& [temperature_k, heat_capacity] : m.heat_capacity.table)
-      heat_capacity /= scale;
+      heat_capacity = scale.simulation_heat_capacity(heat_capacity);
     table.add(std::move(m));
   }
   for (const InteractionSettings& s : scenario.interactions) {
@@ -92,7 +93,8 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   c.sleep = s.sleep;
   // Rows are taken at heat updates: at least four heat updates per row, in
   // the simulation's time (physical / S).
-  c.max_thermal_interval_s = scenario.output.timeseries_every_s / s.time_scale / 4.0;
+  c.max_thermal_interval_s =
+      TimeScale{s.time_scale}.simulation_time_s(scenario.output.timeseries_every_s) / 4.0;
   c.neighbor_skin_m = s.neighbor_skin_m;
   return c;
 }

@@ -55,10 +55,9 @@ struct DrillingSettings {
   double prescribed_torque_nm = 0.0;       // kConstant
   std::vector<TorquePoint> torque_series;  // kTimeSeries: times strictly increasing
 
-  // Time scaling S (DESIGN.md 1.6): the settings above are the simulation's
-  // (rpm and feed already x S, heat capacities / S, times / S); the run
-  // divides its heat source by S (P = M omega / S: the power at the physical
-  // rpm) and reports times and energies in physical units (x S).
+  // Time scaling S (math/time_scale.hpp): the settings above are the
+  // simulation's (already converted by its simulation_* functions); the run
+  // converts its heat source, times and energies by its physical_* ones.
   double time_scale = 1.0;
 
   // The drill string's heat model; its element count and length must match
