@@ -1,11 +1,17 @@
 // Scenario loading with toml++.
 //
 // The document is parsed once, the overrides are written into it, and then one
-// pass reads every table through a TableReader, which first rejects unknown
-// keys and then converts and range-checks each value it is asked for. Messages
-// need the line of each node; nodes that an override wrote have no line in the
-// file, so an Origins map remembers which override wrote them, and messages
-// about them name the override instead of a line.
+// pass reads every table through a TableReader (scenario/toml_reader.hpp),
+// which first rejects unknown keys and then converts and range-checks each
+// value it is asked for. Messages need the line of each node; nodes that an
+// override wrote have no line in the file, so an Origins map remembers which
+// override wrote them, and messages about them name the override instead of a
+// line.
+//
+// Each section has a key table (scenario/key_table.hpp), next to the code that
+// reads what the table cannot (cross checks, files, materials): the allowed
+// keys, the plain keys' reading and checking, the resolved TOML and
+// docs/scenario.md's tables all come from it.
 //
 // resolved_toml() writes numbers in their shortest round-trip form and picks
 // each temperature in degrees C so that adding kCelsiusToKelvin gives the stored
