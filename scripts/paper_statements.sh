@@ -31,18 +31,21 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) { name[i] = $i; if ($i == "depth_mm
 
 echo
 echo "== the particles at the end (particles_final.csv), r from the axis"
-awk -F, -v ax="$ax" -v ay="$ay" 'NR == 1 { next }
+hottest=$(mktemp)
+trap 'rm -f "$hottest"' EXIT
+awk -F, -v ax="$ax" -v ay="$ay" -v hottest="$hottest" 'NR == 1 { next }
   { r = sqrt(($2 - ax)^2 + ($3 - ay)^2) * 1e3; z = $4 * 1e3; top = z + $5 * 1e3; t = $6
     band = r < 10 ? "0-10 mm" : r < 15 ? "10-15 mm" : r < 25 ? "15-25 mm" : "25+ mm"
     n[band]++; if (t > -190) warm[band]++
     if (t > -150) a150++; if (t > -140) a140++; if (t > -130) a130++
     if (r < 15 && top > near) near = top; if (r >= 25 && top > far) far = top
-    print t, r, z > "/dev/stderr" }
+    print t, r, z > hottest }
   END { for (b in n) printf "%-9s %6d particles, %6d above -190 °C\n", b, n[b], warm[b] + 0
         printf "above -150 °C: %d, above -140: %d, above -130: %d (of %d)\n", a150, a140, a130, NR - 1
         printf "highest particle top within 15 mm of the axis: %.2f mm; beyond 25 mm: %.2f mm\n", near, far }' \
-  "$run/particles_final.csv" 2> >(sort -g -r | head -8 | awk 'BEGIN { print "hottest (°C, r mm, z mm):" } { printf "  %.1f %.1f %.1f\n", $1, $2, $3 }')
-sleep 1  # let the hottest list print
+  "$run/particles_final.csv"
+echo "hottest (°C, r mm, z mm):"
+sort -g -r "$hottest" | head -8 | awk '{ printf "  %.1f %.1f %.1f\n", $1, $2, $3 }'
 
 echo
 echo "== summary.json: energies (J), the sample, the soil and the ice"
