@@ -242,7 +242,7 @@ int run(const Options& options) {
     RunCheckpoint checkpoint = read_run_checkpoint(options.run_dir);
     warm = {std::move(checkpoint.snapshot), std::move(checkpoint.drilling_state)};
     fmt::print("warm state={} step={}\n", (options.run_dir / "checkpoint.ckpt").string(),
-               warm.simulation.step_count);
+               warm.simulation.counters.step_count);
   } else if (!options.state.empty() && std::filesystem::exists(options.state)) {
     CheckpointHeader header;
     warm.simulation = read_checkpoint(options.state, state_hash, &header);

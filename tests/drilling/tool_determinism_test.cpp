@@ -174,7 +174,7 @@ TEST_F(ToolCheckpointTest, RestartContinuesBitForBit) {
   EXPECT_EQ(second.tool()->element_heat_w, straight.tool()->element_heat_w);
   EXPECT_EQ(second.diagnostics().contacts, straight.diagnostics().contacts);
   // Guard: the tool was in contact across the restart, the bed was reordered.
-  EXPECT_GT(std::count_if(read.tool->normal.begin(), read.tool->normal.end(),
+  EXPECT_GT(std::count_if(read.tool->contacts.normal.begin(), read.tool->contacts.normal.end(),
                           [](const Vec3& n) { return n != Vec3{}; }),
             0);
   EXPECT_GT(touching, kSteps / 2 - 50);
@@ -193,15 +193,15 @@ TEST_F(ToolCheckpointTest, RestartContinuesBitForBit) {
   EXPECT_EQ(b.pose.angle_rad, a.pose.angle_rad);
   EXPECT_EQ(b.pose.angular_velocity_rad_s, a.pose.angular_velocity_rad_s);
   EXPECT_EQ(b.pose.feed_velocity_m_s, a.pose.feed_velocity_m_s);
-  EXPECT_EQ(b.tangential, a.tangential);
-  EXPECT_EQ(b.normal, a.normal);
-  EXPECT_EQ(b.conductance, a.conductance);
-  EXPECT_EQ(b.element, a.element);
+  EXPECT_EQ(b.contacts.tangential, a.contacts.tangential);
+  EXPECT_EQ(b.contacts.normal, a.contacts.normal);
+  EXPECT_EQ(b.contacts.conductance, a.contacts.conductance);
+  EXPECT_EQ(b.contacts.element, a.contacts.element);
   EXPECT_EQ(b.element_temperature_k, a.element_temperature_k);
   EXPECT_EQ(b.element_heat_w, a.element_heat_w);
-  EXPECT_EQ(b.force, a.force);
-  EXPECT_EQ(b.torque, a.torque);
-  EXPECT_EQ(b.heat_j, a.heat_j);
+  EXPECT_EQ(b.contacts.force, a.contacts.force);
+  EXPECT_EQ(b.contacts.torque, a.contacts.torque);
+  EXPECT_EQ(b.contacts.heat_j, a.contacts.heat_j);
 }
 
 TEST(ToolRestore, PreparedSampleTakesATool) {

@@ -82,8 +82,8 @@ region = { type = "cylinder", radius_m = 0.0035, z_min_m = 0.0, z_max_m = 0.006 
   Written out;
   out.checkpoint = dir / "bed.ckpt";
   out.snapshot = sim.snapshot();
-  out.snapshot.time_s = 0.0;
-  out.snapshot.step_count = 0;
+  out.snapshot.counters.time_s = 0.0;
+  out.snapshot.counters.step_count = 0;
   CheckpointHeader header;
   header.settings_hash = sample_settings_hash(scenario, {"soil"});
   header.label = "prepare";
@@ -114,7 +114,7 @@ TEST(SampleLoading, SameWallsRestoreTheWholeState) {
   const SimulationSnapshot s = sim.snapshot();
   EXPECT_EQ(s.particles.position, written.snapshot.particles.position);
   EXPECT_EQ(s.particles.velocity, written.snapshot.particles.velocity);
-  EXPECT_EQ(s.wall_tangential, written.snapshot.wall_tangential);
+  EXPECT_EQ(s.wall_contacts.tangential, written.snapshot.wall_contacts.tangential);
   EXPECT_EQ(s.neighbors.tangential, written.snapshot.neighbors.tangential);
   EXPECT_EQ(sim.time(), 0.0);
 }
@@ -139,8 +139,8 @@ material = "steel"
   const SimulationSnapshot s = sim.snapshot();
   EXPECT_EQ(s.particles.position, written.snapshot.particles.position);
   EXPECT_EQ(s.neighbors.tangential, written.snapshot.neighbors.tangential);
-  ASSERT_EQ(s.wall_tangential.size(), written.snapshot.wall_tangential.size());
-  for (const Vec3& t : s.wall_tangential)
+  ASSERT_EQ(s.wall_contacts.tangential.size(), written.snapshot.wall_contacts.tangential.size());
+  for (const Vec3& t : s.wall_contacts.tangential)
     EXPECT_EQ(t, Vec3{});
   ASSERT_EQ(sim.walls().size(), 2u);
   EXPECT_TRUE(sim.walls()[0].temperature.has_value());

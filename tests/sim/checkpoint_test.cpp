@@ -213,13 +213,13 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   EXPECT_EQ(nb.build_count, na.build_count);
 
   // The rest of the state.
-  EXPECT_EQ(read.wall_tangential, written.wall_tangential);
-  EXPECT_EQ(read.wall_conductance, written.wall_conductance);
-  EXPECT_EQ(read.time_s, written.time_s);
-  EXPECT_EQ(read.step_count, written.step_count);
-  EXPECT_EQ(read.thermal_every, written.thermal_every);
-  EXPECT_EQ(read.steps_since_heat, written.steps_since_heat);
-  EXPECT_EQ(read.wall_heat_j, written.wall_heat_j);
+  EXPECT_EQ(read.wall_contacts.tangential, written.wall_contacts.tangential);
+  EXPECT_EQ(read.wall_contacts.conductance, written.wall_contacts.conductance);
+  EXPECT_EQ(read.counters.time_s, written.counters.time_s);
+  EXPECT_EQ(read.counters.step_count, written.counters.step_count);
+  EXPECT_EQ(read.counters.thermal_every, written.counters.thermal_every);
+  EXPECT_EQ(read.counters.steps_since_heat, written.counters.steps_since_heat);
+  EXPECT_EQ(read.counters.wall_heat_j, written.counters.wall_heat_j);
 
   // Bit for bit: writing what was read gives the same file.
   const fs::path again = dir_ / "again.ckpt";
@@ -297,19 +297,19 @@ TEST_F(CheckpointTest, AVersion3FileWithItsRandomStateStillLoads) {
   for (int s = 0; s < 20; ++s)
     sim.step();
   SimulationSnapshot written = sim.snapshot();
-  written.wall_heat_j = -1234.5678125;  // exact in binary, and unlike any other field
+  written.counters.wall_heat_j = -1234.5678125;  // exact in binary, and unlike any other field
   const fs::path path = dir_ / "v4.ckpt";
   write_checkpoint(path, {kCheckpointVersion, 0, "small"}, written);
   std::string bytes = read_bytes(path);
   std::string marker(sizeof(double), '\0');
-  std::memcpy(marker.data(), &written.wall_heat_j, sizeof(double));
+  std::memcpy(marker.data(), &written.counters.wall_heat_j, sizeof(double));
   const std::size_t at = bytes.find(marker);
   ASSERT_NE(at, std::string::npos);
   ASSERT_EQ(bytes.find(marker, at + 1), std::string::npos) << "the marker is not unique";
 
   bytes.insert(at + sizeof(double), std::string(8, '\x5a'));  // the old random_state
-  store<std::uint32_t>(bytes, 16, 3);                           // version
-  store<std::uint64_t>(bytes, 28, bytes.size());                // the header's file length
+  store<std::uint32_t>(bytes, 16, 3);                         // version
+  store<std::uint64_t>(bytes, 28, bytes.size());              // the header's file length
   reseal(bytes);
   const fs::path old = dir_ / "v3.ckpt";
   write_bytes(old, bytes);
@@ -317,7 +317,7 @@ TEST_F(CheckpointTest, AVersion3FileWithItsRandomStateStillLoads) {
   CheckpointHeader header;
   const SimulationSnapshot read = read_checkpoint(old, 0, &header);
   EXPECT_EQ(header.version, 3u);
-  EXPECT_EQ(read.wall_heat_j, written.wall_heat_j);
+  EXPECT_EQ(read.counters.wall_heat_j, written.counters.wall_heat_j);
   EXPECT_EQ(read.particles.position, written.particles.position);
   ASSERT_EQ(read.tool.has_value(), written.tool.has_value());
   // Written again, it is the version 4 file byte for byte.
@@ -377,7 +377,7 @@ TEST_F(CheckpointTest, WriteReplacesAtomically) {
   CheckpointHeader header;
   const SimulationSnapshot read = read_checkpoint(path, 0, &header);
   EXPECT_EQ(header.label, "second");
-  EXPECT_EQ(read.step_count, 5u);
+  EXPECT_EQ(read.counters.step_count, 5u);
   EXPECT_EQ(std::vector<fs::path>(fs::directory_iterator(dir_), fs::directory_iterator()),
             std::vector<fs::path>{path});
 

@@ -134,8 +134,8 @@ region = { type = "cylinder", radius_m = 0.015, z_min_m = 0.0, z_max_m = 0.014 }
     Simulation settle = build_simulation(bed);
     settle.run_until(0.2);
     SimulationSnapshot snapshot = settle.snapshot();
-    snapshot.time_s = 0.0;
-    snapshot.step_count = 0;
+    snapshot.counters.time_s = 0.0;
+    snapshot.counters.step_count = 0;
     CheckpointHeader header;
     header.settings_hash = sample_settings_hash(bed, {"soil"});
     header.label = "prepare";

@@ -74,7 +74,7 @@ TEST(Sleeping, OffByDefault) {
     sim.step();
   EXPECT_EQ(sim.asleep_particles(), 0u);
   EXPECT_EQ(sim.active_particles(), sim.particles().size());
-  EXPECT_TRUE(sim.snapshot().asleep.empty());
+  EXPECT_TRUE(sim.snapshot().sleep.asleep.empty());
 }
 
 TEST(Sleeping, RestingLayerFallsAsleepStaysPutAndKeepsConducting) {
@@ -260,7 +260,7 @@ TEST(Sleeping, OneAndTwoThreadsAndARestartGiveTheSameBits) {
   EXPECT_EQ(hashes[0], hashes[1]);
 
   // A restart from the snapshot at kStop continues bit-for-bit (2 threads).
-  ASSERT_EQ(saved.asleep.size(), saved.particles.size());
+  ASSERT_EQ(saved.sleep.asleep.size(), saved.particles.size());
   Simulation resumed = restless_bed();
   resumed.restore(saved);
   for (int s = kStop; s < kSteps; ++s)

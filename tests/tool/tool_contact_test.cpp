@@ -154,9 +154,9 @@ TEST(ToolContact, FlatToolPressesLikeAPlaneWall) {
     const SimulationSnapshot wall_state = on_wall.snapshot();
     const SimulationSnapshot tool_state = on_tool.snapshot();
     ASSERT_TRUE(tool_state.tool.has_value());
-    EXPECT_GT(wall_state.wall_conductance[0], 0.0);
-    EXPECT_TRUE(test::near_relative(tool_state.tool->conductance[0], wall_state.wall_conductance[0],
-                                    1e-12));
+    EXPECT_GT(wall_state.wall_contacts.conductance[0], 0.0);
+    EXPECT_TRUE(test::near_relative(tool_state.tool->contacts.conductance[0],
+                                    wall_state.wall_contacts.conductance[0], 1e-12));
     // Settled (e = 0.5): the contact carries the weight.
     EXPECT_TRUE(test::near_relative(wall_force.z, on_wall.particles().mass[0] * kGravity, 1e-3));
   }

@@ -1,6 +1,6 @@
 // ParticleStore: the state of every sphere, as a struct of arrays.
 //
-// Each field names its unit and the stage that writes it (see sim/simulation.hpp
+// Each field names its unit and the stage that writes it (see sim/stages.hpp
 // for the stages). Constants of a particle's material live in MaterialTable, not
 // here; mass and inertia are cached because every stage needs them.
 #pragma once

@@ -86,12 +86,12 @@ void remove_wall(SimulationSnapshot& s, std::size_t w) {
     for (std::size_t k = 0; k < walls; ++k) {
       if (k == w)
         continue;
-      tangential.push_back(s.wall_tangential[i * walls + k]);
-      conductance.push_back(s.wall_conductance[i * walls + k]);
+      tangential.push_back(s.wall_contacts.tangential[i * walls + k]);
+      conductance.push_back(s.wall_contacts.conductance[i * walls + k]);
     }
   s.walls.erase(s.walls.begin() + static_cast<std::ptrdiff_t>(w));
-  s.wall_tangential = std::move(tangential);
-  s.wall_conductance = std::move(conductance);
+  s.wall_contacts.tangential = std::move(tangential);
+  s.wall_contacts.conductance = std::move(conductance);
 }
 
 // Progress lines; due() once kProgressEvery_s have passed since the last.
@@ -418,10 +418,10 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
     particles.angular_velocity[i] = {};
   }
   out.snapshot = relaxed.snapshot();
-  out.snapshot.time_s = 0.0;
-  out.snapshot.step_count = 0;
-  out.snapshot.steps_since_heat = 0;
-  out.snapshot.wall_heat_j = 0.0;
+  out.snapshot.counters.time_s = 0.0;
+  out.snapshot.counters.step_count = 0;
+  out.snapshot.counters.steps_since_heat = 0;
+  out.snapshot.counters.wall_heat_j = 0.0;
 
   // The mechanics a run must share to start from this sample.
   std::vector<std::string> names;

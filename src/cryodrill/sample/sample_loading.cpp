@@ -104,13 +104,12 @@ Simulation simulation_from_sample(const Scenario& scenario) {
     SimulationSnapshot fresh = sim.snapshot();
     fresh.particles = std::move(snapshot.particles);
     fresh.neighbors = std::move(snapshot.neighbors);
-    fresh.wall_tangential.assign(fresh.particles.size() * walls.size(), Vec3{});
-    fresh.wall_conductance.assign(fresh.particles.size() * walls.size(), 0.0);
+    fresh.wall_contacts.reset(fresh.particles.size(), walls.size());
     snapshot = std::move(fresh);
   }
-  snapshot.time_s = 0.0;
-  snapshot.step_count = 0;
-  snapshot.wall_heat_j = 0.0;
+  snapshot.counters.time_s = 0.0;
+  snapshot.counters.step_count = 0;
+  snapshot.counters.wall_heat_j = 0.0;
   sim.restore(std::move(snapshot));
   return sim;
 }

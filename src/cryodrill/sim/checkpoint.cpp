@@ -269,6 +269,24 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   return s;
 }
 
+void put_counters(Writer& out, const StepCounters& c) {
+  out.put(c.time_s);
+  out.put(c.step_count);
+  out.put(static_cast<std::int32_t>(c.thermal_every));
+  out.put(static_cast<std::int32_t>(c.steps_since_heat));
+  out.put(c.wall_heat_j);
+}
+
+StepCounters get_counters(Reader& in) {
+  StepCounters c;
+  c.time_s = in.get<double>("time_s");
+  c.step_count = in.get<std::uint64_t>("step_count");
+  c.thermal_every = in.get<std::int32_t>("thermal_every");
+  c.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
+  c.wall_heat_j = in.get<double>("wall_heat_j");
+  return c;
+}
+
 void put_tool(Writer& out, const ToolState& t) {
   out.put(t.pose.axis_x_m);
   out.put(t.pose.axis_y_m);
@@ -276,15 +294,15 @@ void put_tool(Writer& out, const ToolState& t) {
   out.put(t.pose.angle_rad);
   out.put(t.pose.angular_velocity_rad_s);
   out.put(t.pose.feed_velocity_m_s);
-  out.put_vector(t.tangential);
-  out.put_vector(t.normal);
-  out.put_vector(t.conductance);
-  out.put_vector(t.element);
+  out.put_vector(t.contacts.tangential);
+  out.put_vector(t.contacts.normal);
+  out.put_vector(t.contacts.conductance);
+  out.put_vector(t.contacts.element);
   out.put_vector(t.element_temperature_k);
   out.put_vector(t.element_heat_w);
-  out.put(t.force);
-  out.put(t.torque);
-  out.put(t.heat_j);
+  out.put(t.contacts.force);
+  out.put(t.contacts.torque);
+  out.put(t.contacts.heat_j);
 }
 
 ToolState get_tool(Reader& in) {
@@ -295,18 +313,19 @@ ToolState get_tool(Reader& in) {
   t.pose.angle_rad = in.get<double>("the tool's angle_rad");
   t.pose.angular_velocity_rad_s = in.get<double>("the tool's angular_velocity_rad_s");
   t.pose.feed_velocity_m_s = in.get<double>("the tool's feed_velocity_m_s");
-  t.tangential = in.get_vector<Vec3>("tool tangential");
-  t.normal = in.get_vector<Vec3>("tool normal");
-  t.conductance = in.get_vector<double>("tool conductance");
-  t.element = in.get_vector<std::int32_t>("tool element");
+  ToolContacts& c = t.contacts;
+  c.tangential = in.get_vector<Vec3>("tool tangential");
+  c.normal = in.get_vector<Vec3>("tool normal");
+  c.conductance = in.get_vector<double>("tool conductance");
+  c.element = in.get_vector<std::int32_t>("tool element");
   t.element_temperature_k = in.get_vector<double>("tool element_temperature_k");
   t.element_heat_w = in.get_vector<double>("tool element_heat_w");
-  t.force = in.get<Vec3>("the tool's force");
-  t.torque = in.get<Vec3>("the tool's torque");
-  t.heat_j = in.get<double>("the tool's heat_j");
+  c.force = in.get<Vec3>("the tool's force");
+  c.torque = in.get<Vec3>("the tool's torque");
+  c.heat_j = in.get<double>("the tool's heat_j");
   // The slot arrays have one entry per slot each.
-  const std::size_t slots = t.normal.size();
-  for (std::size_t size : {t.tangential.size(), t.conductance.size(), t.element.size()})
+  const std::size_t slots = c.normal.size();
+  for (std::size_t size : {c.tangential.size(), c.conductance.size(), c.element.size()})
     if (size != slots)
       in.damaged(fmt::format("tool slot arrays of {} and {} entries", slots, size));
   return t;
@@ -346,18 +365,14 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   for (const Wall& wall : snapshot.walls)
     put_wall(out, wall);
   put_neighbors(out, snapshot.neighbors);
-  out.put_vector(snapshot.wall_tangential);
-  out.put_vector(snapshot.wall_conductance);
-  out.put(snapshot.time_s);
-  out.put(snapshot.step_count);
-  out.put(static_cast<std::int32_t>(snapshot.thermal_every));
-  out.put(static_cast<std::int32_t>(snapshot.steps_since_heat));
-  out.put(snapshot.wall_heat_j);
+  out.put_vector(snapshot.wall_contacts.tangential);
+  out.put_vector(snapshot.wall_contacts.conductance);
+  put_counters(out, snapshot.counters);
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
-  out.put_vector(snapshot.asleep);
-  out.put_vector(snapshot.rest_steps);
+  out.put_vector(snapshot.sleep.asleep);
+  out.put_vector(snapshot.sleep.rest_steps);
   out.put<std::uint64_t>(header.driver_state.size());
   out.put_bytes(header.driver_state);
 
@@ -430,13 +445,9 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   for (std::uint64_t w = 0; w < walls; ++w)
     snapshot.walls.push_back(get_wall(in));
   snapshot.neighbors = get_neighbors(in);
-  snapshot.wall_tangential = in.get_vector<Vec3>("wall_tangential");
-  snapshot.wall_conductance = in.get_vector<double>("wall_conductance");
-  snapshot.time_s = in.get<double>("time_s");
-  snapshot.step_count = in.get<std::uint64_t>("step_count");
-  snapshot.thermal_every = in.get<std::int32_t>("thermal_every");
-  snapshot.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
-  snapshot.wall_heat_j = in.get<double>("wall_heat_j");
+  snapshot.wall_contacts.tangential = in.get_vector<Vec3>("wall_tangential");
+  snapshot.wall_contacts.conductance = in.get_vector<double>("wall_conductance");
+  snapshot.counters = get_counters(in);
   if (version < 4)
     in.get<std::uint64_t>("random_state");  // never used
   const auto has_tool = in.get<std::uint8_t>("the tool flag");
@@ -446,8 +457,8 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
     snapshot.tool = get_tool(in);
   std::string_view driver_state;
   if (version >= 3) {
-    snapshot.asleep = in.get_vector<std::uint8_t>("asleep");
-    snapshot.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
+    snapshot.sleep.asleep = in.get_vector<std::uint8_t>("asleep");
+    snapshot.sleep.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
   }
   if (version >= 2) {
     const auto length = in.get<std::uint64_t>("the driver state length");

@@ -1,0 +1,138 @@
+// The engine's state: everything a Simulation changes as it runs and a
+// checkpoint holds, in groups. Each group knows its own layout: it resets
+// itself for a particle count and carries itself over when the store is
+// sorted in space (permute), so adding a field means editing its group, the
+// checkpoint's reader and writer of that group (sim/checkpoint.cpp), and
+// nothing else.
+//
+//   group            per                   written by the stage
+//   particles        particle              integration (x, v, omega), contacts (F, T), heat (T)
+//   walls            wall                  the caller (pistons move them)
+//   neighbors        pair                  neighbours (the list), pair contacts (spring, H)
+//   wall_contacts    particle x wall       wall contacts
+//   counters         run                   the step (time, steps), heat (interval, wall heat)
+//   tool_contacts    particle x tool slot  tool contacts (slots, reaction), heat (heat into the
+//   tool) sleep            particle              domain (sleeping on only)
+//
+// What the stages derive from the state (which particles move, the kept
+// tool candidates, per-thread batches) is not here: sim/step_scratch.hpp.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "cryodrill/contact/wall.hpp"
+#include "cryodrill/math/vec3.hpp"
+#include "cryodrill/neighbors/neighbor_list.hpp"
+#include "cryodrill/particles/particle_store.hpp"
+#include "cryodrill/tool/tool_body.hpp"
+
+namespace cryodrill {
+
+// Particle-wall contacts, particle-major: slot i * walls + w.
+struct WallContacts {
+  std::vector<Vec3> tangential;     // m, the spring of each slot
+  std::vector<double> conductance;  // W/K, 2 k* a (0 when apart or the wall is adiabatic)
+
+  void reset(std::size_t particles, std::size_t walls);
+  // Slot k of the result is old particle order[k]'s (each with its walls).
+  void permute(const std::vector<std::uint32_t>& order, std::size_t walls);
+};
+
+// Particle-tool contacts: kToolSlots slots per particle, particle-major
+// (slot i * kToolSlots + s), and what the tool received from them.
+struct ToolContacts {
+  std::vector<Vec3> tangential;       // m, world frame
+  std::vector<Vec3> normal;           // unit, tool frame; zero: the slot is empty
+  std::vector<double> conductance;    // W/K, 2 k* a of the last contact stage
+  std::vector<std::int32_t> element;  // rod element of the contact
+  Vec3 force;                         // N, reaction of the last contact stage
+  Vec3 torque;                        // N m, about the axis point at tip height
+  double heat_j = 0.0;                // J, cumulative, into the tool (heat stage)
+
+  // Empty slots, zero reaction and heat.
+  void reset(std::size_t particles);
+  void clear_slot(std::size_t slot);
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+// The run's counters.
+struct StepCounters {
+  double time_s = 0.0;
+  std::uint64_t step_count = 0;
+  int thermal_every = 1;  // mechanical steps between the last two heat updates
+  int steps_since_heat = 0;
+  double wall_heat_j = 0.0;  // J, cumulative, from the walls into the particles (heat stage)
+};
+
+// Sleeping, per particle (both empty while sleeping is off).
+struct SleepState {
+  std::vector<std::uint8_t> asleep;       // 1: not integrated until woken
+  std::vector<std::uint32_t> rest_steps;  // steps at rest while awake
+
+  bool enabled() const { return !asleep.empty(); }
+  void permute(const std::vector<std::uint32_t>& order);
+};
+
+// The tool's part of a snapshot: its pose, its contacts, and its rod
+// elements' temperatures (as its driver set them) and heat (of the last heat
+// update), which live on the ToolBody.
+struct ToolState {
+  ToolPose pose;
+  ToolContacts contacts;
+  std::vector<double> element_temperature_k;  // K (may be empty)
+  std::vector<double> element_heat_w;         // W
+};
+
+// The state as a Simulation holds it while it runs.
+struct SimulationState {
+  ParticleStore particles;
+  std::vector<Wall> walls;  // walls may move (pistons)
+  NeighborList neighbors;
+  WallContacts wall_contacts;
+  StepCounters counters;
+  ToolContacts tool_contacts;  // empty without a tool
+  SleepState sleep;
+};
+
+// The same as a snapshot: the neighbour list as its complete listing, and
+// the tool's pose and rod elements with its contacts. Restoring a snapshot into a
+// Simulation built from the same scenario continues bit-for-bit as if it had
+// never stopped (checkpoints, sim/checkpoint.hpp).
+struct SimulationSnapshot {
+  ParticleStore particles;
+  std::vector<Wall> walls;  // walls may move (pistons)
+  NeighborList::Snapshot neighbors;
+  WallContacts wall_contacts;
+  StepCounters counters;
+  std::optional<ToolState> tool;  // none: no tool
+  SleepState sleep;
+};
+
+// Carries values[order[k]] to values[k] (order: a permutation of the
+// indices); empty values (a group that is off) stay empty.
+template <class T>
+void permute_values(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  if (values.empty())
+    return;
+  std::vector<T> permuted(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    permuted[k] = values[order[k]];
+  values.swap(permuted);
+}
+
+// The same for `per` consecutive values per index (particle-major slots).
+template <class T>
+void permute_slots(std::vector<T>& values, const std::vector<std::uint32_t>& order,
+                   std::size_t per) {
+  if (values.empty())
+    return;
+  std::vector<T> permuted(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t s = 0; s < per; ++s)
+      permuted[k * per + s] = values[order[k] * per + s];
+  values.swap(permuted);
+}
+
+}  // namespace cryodrill

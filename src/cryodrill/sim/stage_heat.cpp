@@ -1,0 +1,136 @@
+// The heat update (DESIGN.md 1.3): conduction on every contact (eq. 1 and 2),
+// the explicit temperature update, the walls' and the tool's accounts, and
+// the interval to the next update.
+#include <algorithm>
+#include <limits>
+
+#include "cryodrill/parallel.hpp"
+#include "cryodrill/sim/stages.hpp"
+#include "cryodrill/thermal/contact_conduction.hpp"
+
+namespace cryodrill {
+
+void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
+                 StepScratch& scratch, double dt_heat) {
+  ParticleStore& p = state.particles;
+  const std::size_t n = p.size();
+  const std::vector<Wall>& walls = state.walls;
+  const std::size_t wall_count = walls.size();
+  const std::vector<double>& wall_conductance = state.wall_contacts.conductance;
+  const ToolContacts& tool_contacts = state.tool_contacts;
+  std::vector<double>& conductance_sum = scratch.heat.conductance_sum;
+  std::vector<double>& wall_heat_flow = scratch.heat.wall_heat_flow;
+  std::vector<double>& slot_heat = scratch.tool.slot_heat;
+  const NeighborList& neighbors = state.neighbors;
+  double min_time_constant = std::numeric_limits<double>::max();
+  const bool tool_conducts = tool != nullptr && !tool->element_temperature_k.empty();
+
+#pragma omp parallel if (n >= kParallelMinParticles)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      p.heat_flow[i] = 0.0;
+      conductance_sum[i] = 0.0;
+      wall_heat_flow[i] = 0.0;
+    }
+
+    // Particle-particle conduction (eq. 1), on the contact radii of this step.
+    neighbors.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+      const double h = neighbors.conductance[pair];
+      if (h == 0.0)
+        return;
+      const double q = contact_heat_flow(h, p.temperature[i], p.temperature[j]);
+      p.heat_flow[i] += q;
+      p.heat_flow[j] -= q;
+      conductance_sum[i] += h;
+      conductance_sum[j] += h;
+    });
+
+    // Particle-wall conduction (eq. 2) to walls held at a temperature.
+    if (wall_count > 0) {
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t w = 0; w < wall_count; ++w) {
+          const double h = wall_conductance[i * wall_count + w];
+          if (h == 0.0)
+            continue;
+          const double q = contact_heat_flow(h, p.temperature[i], *walls[w].temperature);
+          p.heat_flow[i] += q;
+          wall_heat_flow[i] += q;
+          conductance_sum[i] += h;
+        }
+      }
+    }
+
+    // Particle-tool conduction (eq. 2) at the temperature of each contact's
+    // rod element; each slot's flow is kept for the tool's account.
+    if (tool_conducts) {
+      const std::vector<double>& element_temperature = tool->element_temperature_k;
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot) {
+          const double h = tool_contacts.conductance[slot];
+          if (h == 0.0) {
+            slot_heat[slot] = 0.0;
+            continue;
+          }
+          const double q = contact_heat_flow(h, p.temperature[i],
+                                             element_temperature[tool_contacts.element[slot]]);
+          p.heat_flow[i] += q;
+          slot_heat[slot] = q;
+          conductance_sum[i] += h;
+        }
+      }
+    }
+
+    // Explicit update of every temperature, and the shortest thermal time
+    // constant m c / sum H for the next interval (min is exact in any order).
+#pragma omp for schedule(static) reduction(min : min_time_constant)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double heat_capacity =
+          p.mass[i] * model.materials[p.material[i]].heat_capacity.at(p.temperature[i]);
+      p.temperature[i] += dt_heat * p.heat_flow[i] / heat_capacity;
+      if (conductance_sum[i] > 0.0)
+        min_time_constant = std::min(min_time_constant, heat_capacity / conductance_sum[i]);
+    }
+  }
+
+  // Heat from the walls, summed in particle order.
+  StepCounters& counters = state.counters;
+  double wall_heat_w = 0.0;
+  for (std::size_t i = 0; i < n && wall_count > 0; ++i)
+    wall_heat_w += wall_heat_flow[i];
+  counters.wall_heat_j += dt_heat * wall_heat_w;
+
+  // Heat into the tool, per element and in total, summed in particle order:
+  // exactly the flows the particles received, negated.
+  if (tool) {
+    std::vector<double>& element_heat = tool->element_heat_w;
+    std::fill(element_heat.begin(), element_heat.end(), 0.0);
+    if (tool_conducts) {
+      double tool_heat_w = 0.0;
+      for (std::size_t slot = 0; slot < slot_heat.size(); ++slot) {
+        const double q = slot_heat[slot];
+        if (q == 0.0)
+          continue;
+        element_heat[tool_contacts.element[slot]] -= q;
+        tool_heat_w -= q;
+      }
+      state.tool_contacts.heat_j += dt_heat * tool_heat_w;
+    }
+  }
+
+  // The next interval: set by the scenario, or derived from the bound.
+  counters.steps_since_heat = 0;
+  if (model.fixed_thermal_every > 0) {
+    counters.thermal_every = model.fixed_thermal_every;
+  } else {
+    double steps = kThermalFraction * min_time_constant / model.time_step_s;
+    if (model.max_thermal_interval_s > 0.0)
+      steps = std::min(steps, model.max_thermal_interval_s / model.time_step_s);
+    counters.thermal_every =
+        steps >= kMaxThermalEvery ? kMaxThermalEvery : std::max(1, static_cast<int>(steps));
+  }
+}
+
+}  // namespace cryodrill

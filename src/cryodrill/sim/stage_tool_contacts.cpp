@@ -1,0 +1,134 @@
+// The particle-tool contacts: the mesh search (with kept candidates), the
+// slots' matching, the Hertz-Mindlin law against the tool's surface, and the
+// tool's reaction.
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <span>
+
+#include "cryodrill/contact/hertz_mindlin.hpp"
+#include "cryodrill/parallel.hpp"
+#include "cryodrill/sim/stages.hpp"
+#include "cryodrill/thermal/contact_conduction.hpp"
+
+namespace cryodrill {
+namespace {
+
+// Tool contacts of particle i into its accumulators, slots and share of the
+// reaction (each particle writes only itself).
+void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, const ToolBody& tool,
+                                const ToolFrame& frame, ParticleStore& p, ToolContacts& slots,
+                                ToolScratch& scratch, ToolScratch::PerThread& buffers) {
+  const double radius = p.radius[i];
+  scratch.reaction_force[i] = Vec3{};
+  scratch.reaction_torque[i] = Vec3{};
+
+  // Bounding cylinder first: most particles are far from the tool.
+  const Vec3 center = frame.to_tool(p.position[i]);
+  const double reach = tool.bounding_radius_m() + radius;
+  if (center.x * center.x + center.y * center.y > reach * reach ||
+      center.z < tool.min_z_m() - radius || center.z > tool.max_z_m() + radius) {
+    for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot)
+      if (norm2(slots.normal[slot]) > 0.0)
+        slots.clear_slot(slot);
+    return;
+  }
+
+  // Contacts with the mesh in the tool frame, matched to the particle's slots
+  // (tool/tool_contact_slots.hpp); slots no contact takes are reset. The
+  // candidate triangles are those kept for the particle while its centre
+  // stays near where they were found, else found afresh (and kept).
+  ToolCandidates& kept = scratch.candidates[i];
+  const double margin = ToolCandidates::kMargin * model.skin_m;
+  const double reuse = ToolCandidates::kReuse * margin;
+  std::span<const std::uint32_t> candidates;
+  if (kept.count != ToolCandidates::kNone && norm2(center - kept.center) <= reuse * reuse) {
+    candidates = {kept.triangles.data(), kept.count};
+  } else {
+    tool.grid().query_sphere(center, radius + margin, buffers.candidates);
+    candidates = buffers.candidates;
+    kept.center = center;
+    kept.count = ToolCandidates::kNone;
+    if (buffers.candidates.size() <= ToolCandidates::kCapacity) {
+      std::copy(buffers.candidates.begin(), buffers.candidates.end(), kept.triangles.begin());
+      kept.count = static_cast<std::uint8_t>(buffers.candidates.size());
+    }
+  }
+  sphere_mesh_contacts(center, radius, tool.mesh(), candidates, buffers.contacts);
+  const std::size_t base = i * kToolSlots;
+  buffers.matches.resize(buffers.contacts.size());
+  match_tool_slots(std::span<const Vec3, kToolSlots>(slots.normal.data() + base, kToolSlots),
+                   buffers.contacts, buffers.matches);
+  std::array<bool, kToolSlots> taken{};
+  for (const ToolSlotMatch& match : buffers.matches)
+    if (match.slot >= 0)
+      taken[match.slot] = true;
+  for (std::size_t s = 0; s < kToolSlots; ++s)
+    if (!taken[s])
+      slots.clear_slot(base + s);
+
+  // Each contact: the Hertz-Mindlin law against a body of infinite radius and
+  // mass moving with the tool's surface at the contact point.
+  const ToolPose& pose = tool.pose;
+  const PairConstants& pair_constants = model.materials.pair(p.material[i], tool.material());
+  const Vec3 tool_spin = {0.0, 0.0, pose.angular_velocity_rad_s};
+  for (std::size_t k = 0; k < buffers.contacts.size(); ++k) {
+    const MeshContact& contact = buffers.contacts[k];
+    const ToolSlotMatch& match = buffers.matches[k];
+    const Vec3 normal = frame.direction_to_world(contact.normal);
+    const double arm = radius - contact.overlap;
+    const Vec3 point = p.position[i] - arm * normal;
+    const ContactKinematics c =
+        sphere_on_body(normal, contact.overlap, radius, p.mass[i], p.velocity[i],
+                       p.angular_velocity[i], tool_surface_velocity(pose, point), tool_spin);
+    const Vec3 history = match.continues ? slots.tangential[base + match.slot] : Vec3{};
+    const ContactResult r = hertz_mindlin(c, pair_constants, history, model.time_step_s);
+    p.force[i] += r.force;
+    p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
+
+    // The tool receives the opposite force at the contact point and the
+    // opposite rolling torque; moments about the axis point at tip height.
+    scratch.reaction_force[i] -= r.force;
+    scratch.reaction_torque[i] -= cross(point - frame.origin, r.force) + r.rolling_torque;
+
+    if (match.slot >= 0) {
+      const std::size_t slot = base + match.slot;
+      slots.tangential[slot] = r.tangential_displacement;
+      slots.normal[slot] = contact.normal;
+      slots.conductance[slot] =
+          contact_conductance(pair_constants.conduction_w_mk(), r.contact_radius);
+      slots.element[slot] = static_cast<std::int32_t>(tool.element_at(contact.point.z));
+    }
+  }
+}
+
+}  // namespace
+
+void add_tool_contacts(const SimulationModel& model, const ToolBody& tool, SimulationState& state,
+                       StepScratch& scratch) {
+  const ToolFrame frame(tool.pose);
+  ToolScratch& buffers = scratch.tool;
+  const auto threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (buffers.per_thread.size() < threads)
+    buffers.per_thread.resize(threads);
+  const ActiveSet& active = scratch.active;
+#pragma omp parallel if (active.active_count >= kParallelMinParticles)
+  for_each_moving_balanced(active, [&](std::size_t i) {
+    add_particle_tool_contacts(i, model, tool, frame, state.particles, state.tool_contacts, buffers,
+                               buffers.per_thread[omp_get_thread_num()]);
+  });
+
+  // The tool's reaction, summed in particle order over the moving particles
+  // (a still one's reaction is zero).
+  ToolContacts& contacts = state.tool_contacts;
+  contacts.force = Vec3{};
+  contacts.torque = Vec3{};
+  for (std::size_t k = 0; k < active.count(); ++k) {
+    const std::size_t i = active.at(k);
+    contacts.force += buffers.reaction_force[i];
+    contacts.torque += buffers.reaction_torque[i];
+  }
+}
+
+}  // namespace cryodrill
