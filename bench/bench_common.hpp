@@ -169,8 +169,8 @@ struct ContactCounts {
 
 inline ContactCounts count_contacts(const Simulation& sim) {
   ContactCounts counts;
-  for (double h : sim.neighbors().conductance)
-    counts.particle_pairs += h > 0.0 ? 1 : 0;
+  for (double a : sim.neighbors().contact_radius)
+    counts.particle_pairs += a > 0.0 ? 1 : 0;
   const ParticleStore& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
     for (const Wall& wall : sim.walls())

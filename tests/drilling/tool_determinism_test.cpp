@@ -195,7 +195,7 @@ TEST_F(ToolCheckpointTest, RestartContinuesBitForBit) {
   EXPECT_EQ(b.pose.feed_velocity_m_s, a.pose.feed_velocity_m_s);
   EXPECT_EQ(b.contacts.tangential, a.contacts.tangential);
   EXPECT_EQ(b.contacts.normal, a.contacts.normal);
-  EXPECT_EQ(b.contacts.conductance, a.contacts.conductance);
+  EXPECT_EQ(b.contacts.contact_radius, a.contacts.contact_radius);
   EXPECT_EQ(b.contacts.element, a.contacts.element);
   EXPECT_EQ(b.element_temperature_k, a.element_temperature_k);
   EXPECT_EQ(b.element_heat_w, a.element_heat_w);

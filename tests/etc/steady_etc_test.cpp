@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "cryodrill/thermal/contact_conduction.hpp"
 #include "etc/cubic_lattice.hpp"
 #include "support/fixtures.hpp"
 
@@ -85,8 +86,9 @@ TEST(SteadyEtc, PlateContactResistanceIsIncluded) {
 }
 
 TEST(SteadyEtc, NetworkMatchesTheEngineContactStage) {
-  // The pair conductances are the engine's own (Simulation's neighbour list
-  // after its contact stage), bit for bit: the same law on the same numbers.
+  // The pair conductances are the engine's own, bit for bit: the contact
+  // radii its contact stage left in the neighbour list, made into 2 k* a as
+  // its heat stage does (the same law on the same numbers).
   CubicLatticeSpec spec;
   spec.nx = 3;
   spec.ny = 3;
@@ -94,9 +96,12 @@ TEST(SteadyEtc, NetworkMatchesTheEngineContactStage) {
   const Simulation sim = cubic_lattice(spec).simulation();
   const ConductanceNetwork network = conductance_network(sim, {});
   std::vector<double> engine;
-  sim.neighbors().for_each_pair([&](std::uint32_t, std::uint32_t, std::uint32_t pair) {
-    if (sim.neighbors().conductance[pair] > 0.0)
-      engine.push_back(sim.neighbors().conductance[pair]);
+  const std::vector<int>& material = sim.particles().material;
+  sim.neighbors().for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
+    const double a = sim.neighbors().contact_radius[pair];
+    if (a > 0.0)
+      engine.push_back(
+          contact_conductance(sim.materials().pair(material[i], material[j]).conduction_w_mk(), a));
   });
   ASSERT_EQ(engine.size(), network.contacts.size());
   for (std::size_t c = 0; c < engine.size(); ++c)

@@ -208,13 +208,13 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   EXPECT_EQ(nb.slab_particles, na.slab_particles);
   EXPECT_EQ(nb.position_at_build, na.position_at_build);
   EXPECT_EQ(nb.tangential, na.tangential);
-  EXPECT_EQ(nb.conductance, na.conductance);
+  EXPECT_EQ(nb.contact_radius, na.contact_radius);
   EXPECT_EQ(nb.skin, na.skin);
   EXPECT_EQ(nb.build_count, na.build_count);
 
   // The rest of the state.
   EXPECT_EQ(read.wall_contacts.tangential, written.wall_contacts.tangential);
-  EXPECT_EQ(read.wall_contacts.conductance, written.wall_contacts.conductance);
+  EXPECT_EQ(read.wall_contacts.contact_radius, written.wall_contacts.contact_radius);
   EXPECT_EQ(read.counters.time_s, written.counters.time_s);
   EXPECT_EQ(read.counters.step_count, written.counters.step_count);
   EXPECT_EQ(read.counters.thermal_every, written.counters.thermal_every);
@@ -285,46 +285,24 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 5, this build reads versions 1 to 4"));
+  EXPECT_TRUE(contains(error_for(path), "version 6, this build reads version 5"));
 }
 
-// Version 3 had a u64 random_state after wall_heat_j, never used: a version 3
-// file (the long runs' checkpoints, the cached samples) still loads, to the
-// same state. It is made here from a version 4 file by putting those 8 bytes
-// back after wall_heat_j, found by a value no other field holds.
-TEST_F(CheckpointTest, AVersion3FileWithItsRandomStateStillLoads) {
-  Simulation sim = make_small();
-  for (int s = 0; s < 20; ++s)
-    sim.step();
-  SimulationSnapshot written = sim.snapshot();
-  written.counters.wall_heat_j = -1234.5678125;  // exact in binary, and unlike any other field
-  const fs::path path = dir_ / "v4.ckpt";
-  write_checkpoint(path, {kCheckpointVersion, 0, "small"}, written);
+// Versions 1 to 4 held each contact's conductance where version 5 holds its
+// radius; an older file is refused with what to do (its run continues with
+// the build that wrote it).
+TEST_F(CheckpointTest, AnOlderVersionIsRefusedWithWhatToDo) {
+  const fs::path path = write_small("small.ckpt");
   std::string bytes = read_bytes(path);
-  std::string marker(sizeof(double), '\0');
-  std::memcpy(marker.data(), &written.counters.wall_heat_j, sizeof(double));
-  const std::size_t at = bytes.find(marker);
-  ASSERT_NE(at, std::string::npos);
-  ASSERT_EQ(bytes.find(marker, at + 1), std::string::npos) << "the marker is not unique";
-
-  bytes.insert(at + sizeof(double), std::string(8, '\x5a'));  // the old random_state
-  store<std::uint32_t>(bytes, 16, 3);                         // version
-  store<std::uint64_t>(bytes, 28, bytes.size());              // the header's file length
-  reseal(bytes);
-  const fs::path old = dir_ / "v3.ckpt";
-  write_bytes(old, bytes);
-
-  CheckpointHeader header;
-  const SimulationSnapshot read = read_checkpoint(old, 0, &header);
-  EXPECT_EQ(header.version, 3u);
-  EXPECT_EQ(read.counters.wall_heat_j, written.counters.wall_heat_j);
-  EXPECT_EQ(read.particles.position, written.particles.position);
-  ASSERT_EQ(read.tool.has_value(), written.tool.has_value());
-  // Written again, it is the version 4 file byte for byte.
-  const fs::path again = dir_ / "again.ckpt";
-  header.version = kCheckpointVersion;
-  write_checkpoint(again, header, read);
-  EXPECT_EQ(read_bytes(again), read_bytes(path));
+  for (std::uint32_t version : {1u, 4u}) {
+    store<std::uint32_t>(bytes, 16, version);
+    reseal(bytes);
+    write_bytes(path, bytes);
+    const std::string error = error_for(path);
+    EXPECT_TRUE(contains(error, fmt::format("version {}, this build reads version 5", version)))
+        << error;
+    EXPECT_TRUE(contains(error, "continue the run with that build")) << error;
+  }
 }
 
 TEST_F(CheckpointTest, DriverStateRoundTrips) {

@@ -150,13 +150,13 @@ TEST(ToolContact, FlatToolPressesLikeAPlaneWall) {
     EXPECT_TRUE(test::near_relative(on_tool.particles().position[0].z,
                                     on_wall.particles().position[0].z, 1e-12));
     EXPECT_EQ(on_tool.diagnostics().contacts, 1u);
-    // The contact radius, through the conductance 2 k* a of the same pair.
+    // The contact radius of the same pair.
     const SimulationSnapshot wall_state = on_wall.snapshot();
     const SimulationSnapshot tool_state = on_tool.snapshot();
     ASSERT_TRUE(tool_state.tool.has_value());
-    EXPECT_GT(wall_state.wall_contacts.conductance[0], 0.0);
-    EXPECT_TRUE(test::near_relative(tool_state.tool->contacts.conductance[0],
-                                    wall_state.wall_contacts.conductance[0], 1e-12));
+    EXPECT_GT(wall_state.wall_contacts.contact_radius[0], 0.0);
+    EXPECT_TRUE(test::near_relative(tool_state.tool->contacts.contact_radius[0],
+                                    wall_state.wall_contacts.contact_radius[0], 1e-12));
     // Settled (e = 0.5): the contact carries the weight.
     EXPECT_TRUE(test::near_relative(wall_force.z, on_wall.particles().mass[0] * kGravity, 1e-3));
   }

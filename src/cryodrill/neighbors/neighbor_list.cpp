@@ -186,13 +186,13 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   std::vector<std::uint32_t> old_row_start = std::move(row_start_);
   std::vector<std::uint32_t> old_partner = std::move(partner_);
   std::vector<Vec3> old_tangential = std::move(tangential);
-  std::vector<double> old_conductance = std::move(conductance);
+  std::vector<double> old_contact_radius = std::move(contact_radius);
   row_start_.assign(n + 1, 0);
   partner_.clear();
   slab_start_.assign(1, 0);
   slab_particles_.clear();
   tangential.clear();
-  conductance.clear();
+  contact_radius.clear();
   selected_start_.assign(1, 0);
   selected_rows_.clear();
   selected_pairs_ = 0;
@@ -382,11 +382,11 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
                 partner_.begin() + row_start_[c * kChunk]);
   }
   tangential.assign(partner_.size(), Vec3{});
-  conductance.assign(partner_.size(), 0.0);
+  contact_radius.assign(partner_.size(), 0.0);
 
   // Carry the contact state over: an old pair sat in the row of i or of j (in
   // their old indices); from j's row its spring is seen from the other side
-  // (negated). The conductance matters only for pairs the next contact stage
+  // (negated). The contact radius matters only for pairs the next contact stage
   // does not evaluate (both frozen); it overwrites all others.
   if (old_row_start.size() != n + 1)
     return;
@@ -404,18 +404,18 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
       const std::uint32_t oj = old_index(partner_[p]);
       if (std::int64_t q = find(oi, oj); q >= 0) {
         tangential[p] = old_tangential[q];
-        conductance[p] = old_conductance[q];
+        contact_radius[p] = old_contact_radius[q];
       } else if (std::int64_t r = find(oj, oi); r >= 0) {
         tangential[p] = -old_tangential[r];
-        conductance[p] = old_conductance[r];
+        contact_radius[p] = old_contact_radius[r];
       }
     }
   }
 }
 
 NeighborList::Snapshot NeighborList::snapshot() const {
-  return {row_start_, partner_,    slab_start_, slab_particles_, position_at_build_,
-          tangential, conductance, skin_,       build_count_};
+  return {row_start_, partner_,       slab_start_, slab_particles_, position_at_build_,
+          tangential, contact_radius, skin_,       build_count_};
 }
 
 void NeighborList::restore(Snapshot snapshot) {
@@ -425,7 +425,7 @@ void NeighborList::restore(Snapshot snapshot) {
   slab_particles_ = std::move(snapshot.slab_particles);
   position_at_build_ = std::move(snapshot.position_at_build);
   tangential = std::move(snapshot.tangential);
-  conductance = std::move(snapshot.conductance);
+  contact_radius = std::move(snapshot.contact_radius);
   skin_ = snapshot.skin;
   build_count_ = snapshot.build_count;
   by_coordinate_.clear();

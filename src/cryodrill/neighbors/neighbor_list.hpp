@@ -17,7 +17,7 @@
 //   grid over the box its own radius needs. Small particles never scan the
 //   large cells' crowds, and no search is O(N^2).
 // - The list is rebuilt when any particle has moved more than half the skin
-//   since the last build; contact state (tangential spring and conductance) is
+//   since the last build; contact state (tangential spring and contact radius) is
 //   carried over from the old list pair by pair.
 // - A rebuild where few particles moved (at most half, none renumbered) keeps
 //   the old pairs of two unmoved particles, which are still exact (radii and
@@ -87,7 +87,7 @@ class NeighborList {
   struct Snapshot {
     std::vector<std::uint32_t> row_start, partner, slab_start, slab_particles;
     std::vector<Vec3> position_at_build, tangential;
-    std::vector<double> conductance;
+    std::vector<double> contact_radius;
     double skin = 0.0;
     std::uint64_t build_count = 0;
   };
@@ -95,8 +95,8 @@ class NeighborList {
   void restore(Snapshot snapshot);
 
   // Per-pair contact state, indexed by pair_index, written by the contact stage.
-  std::vector<Vec3> tangential;     // m, spring from the first particle's point of view
-  std::vector<double> conductance;  // W/K, 2 k a of the last contact evaluation (0: apart)
+  std::vector<Vec3> tangential;        // m, spring from the first particle's point of view
+  std::vector<double> contact_radius;  // m, of the last contact evaluation (0: apart)
 
  private:
   std::vector<std::uint32_t> row_start_;       // N+1, CSR by first particle

@@ -81,17 +81,17 @@ double highest_top(const ParticleStore& p) {
 void remove_wall(SimulationSnapshot& s, std::size_t w) {
   const std::size_t walls = s.walls.size();
   std::vector<Vec3> tangential;
-  std::vector<double> conductance;
+  std::vector<double> contact_radius;
   for (std::size_t i = 0; i < s.particles.size(); ++i)
     for (std::size_t k = 0; k < walls; ++k) {
       if (k == w)
         continue;
       tangential.push_back(s.wall_contacts.tangential[i * walls + k]);
-      conductance.push_back(s.wall_contacts.conductance[i * walls + k]);
+      contact_radius.push_back(s.wall_contacts.contact_radius[i * walls + k]);
     }
   s.walls.erase(s.walls.begin() + static_cast<std::ptrdiff_t>(w));
   s.wall_contacts.tangential = std::move(tangential);
-  s.wall_contacts.conductance = std::move(conductance);
+  s.wall_contacts.contact_radius = std::move(contact_radius);
 }
 
 // Progress lines; due() once kProgressEvery_s have passed since the last.

@@ -53,7 +53,9 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
     material.heat_capacity_j_kgk = MaterialSettings{}.heat_capacity_j_kgk;
     material.heat_capacity_table_k.clear();
   }
-  return settings_hash(hashed_toml(shaping));
+  // A sample is cached as a checkpoint, so one of another version is another sample.
+  return settings_hash(fmt::format("checkpoint version {}\n", kCheckpointVersion) +
+                       hashed_toml(shaping));
 }
 
 Scenario with_prepared_sample(const Scenario& scenario, const std::filesystem::path& cache,

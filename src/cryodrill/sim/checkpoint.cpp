@@ -1,6 +1,5 @@
-// Checkpoint file format, version 4 (version 3: with a u64 random_state after
-// wall_heat_j, never used; version 2: without the sleeping state either;
-// version 1: without the driver state either).
+// Checkpoint file format, version 5 (versions 1 to 4, refused: conductances
+// where version 5 has contact radii; checkpoint.hpp).
 //
 // Every number is little-endian (the host's order: see the static_assert
 // below); "vector<T>" is a u64 element count followed by the raw elements; a
@@ -24,18 +23,18 @@
 //                  u8 has_temperature (0 or 1), f64 temperature (0 when none)
 //     neighbors    vector<u32> row_start, partner, slab_start, slab_particles,
 //                  vector<Vec3> position_at_build, tangential,
-//                  vector<f64> conductance, f64 skin, u64 build_count
-//     vector<Vec3> wall_tangential, vector<f64> wall_conductance,
+//                  vector<f64> contact_radius, f64 skin, u64 build_count
+//     vector<Vec3> wall_tangential, vector<f64> wall_contact_radius,
 //     f64 time_s, u64 step_count, i32 thermal_every, i32 steps_since_heat,
-//     f64 wall_heat_j, (versions 1 to 3: u64 random_state, skipped)
+//     f64 wall_heat_j,
 //     tool         u8 has_tool (0 or 1); when 1, the ToolState:
 //                  f64 axis_x_m, axis_y_m, tip_height_m, angle_rad,
 //                  angular_velocity_rad_s, feed_velocity_m_s,
-//                  vector<Vec3> tangential, normal, vector<f64> conductance,
+//                  vector<Vec3> tangential, normal, vector<f64> contact_radius,
 //                  vector<i32> element, vector<f64> element_temperature_k,
 //                  element_heat_w, Vec3 force, Vec3 torque, f64 heat_j
-//     sleeping     (version 3) vector<u8> asleep, vector<u32> rest_steps, empty when off
-//     driver state (version 2 on) u64 length, then that many bytes
+//     sleeping     vector<u8> asleep, vector<u32> rest_steps, empty when off
+//     driver state u64 length, then that many bytes
 //                  (CheckpointHeader::driver_state)
 //   trailer
 //     u64      checksum: FNV-1a 64 of every byte before it
@@ -250,7 +249,7 @@ void put_neighbors(Writer& out, const NeighborList::Snapshot& s) {
   out.put_vector(s.slab_particles);
   out.put_vector(s.position_at_build);
   out.put_vector(s.tangential);
-  out.put_vector(s.conductance);
+  out.put_vector(s.contact_radius);
   out.put(s.skin);
   out.put(s.build_count);
 }
@@ -263,7 +262,7 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   s.slab_particles = in.get_vector<std::uint32_t>("neighbour slab_particles");
   s.position_at_build = in.get_vector<Vec3>("neighbour position_at_build");
   s.tangential = in.get_vector<Vec3>("neighbour tangential");
-  s.conductance = in.get_vector<double>("neighbour conductance");
+  s.contact_radius = in.get_vector<double>("neighbour contact_radius");
   s.skin = in.get<double>("neighbour skin");
   s.build_count = in.get<std::uint64_t>("neighbour build_count");
   return s;
@@ -296,7 +295,7 @@ void put_tool(Writer& out, const ToolState& t) {
   out.put(t.pose.feed_velocity_m_s);
   out.put_vector(t.contacts.tangential);
   out.put_vector(t.contacts.normal);
-  out.put_vector(t.contacts.conductance);
+  out.put_vector(t.contacts.contact_radius);
   out.put_vector(t.contacts.element);
   out.put_vector(t.element_temperature_k);
   out.put_vector(t.element_heat_w);
@@ -316,7 +315,7 @@ ToolState get_tool(Reader& in) {
   ToolContacts& c = t.contacts;
   c.tangential = in.get_vector<Vec3>("tool tangential");
   c.normal = in.get_vector<Vec3>("tool normal");
-  c.conductance = in.get_vector<double>("tool conductance");
+  c.contact_radius = in.get_vector<double>("tool contact_radius");
   c.element = in.get_vector<std::int32_t>("tool element");
   t.element_temperature_k = in.get_vector<double>("tool element_temperature_k");
   t.element_heat_w = in.get_vector<double>("tool element_heat_w");
@@ -325,7 +324,7 @@ ToolState get_tool(Reader& in) {
   c.heat_j = in.get<double>("the tool's heat_j");
   // The slot arrays have one entry per slot each.
   const std::size_t slots = c.normal.size();
-  for (std::size_t size : {c.tangential.size(), c.conductance.size(), c.element.size()})
+  for (std::size_t size : {c.tangential.size(), c.contact_radius.size(), c.element.size()})
     if (size != slots)
       in.damaged(fmt::format("tool slot arrays of {} and {} entries", slots, size));
   return t;
@@ -366,7 +365,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
     put_wall(out, wall);
   put_neighbors(out, snapshot.neighbors);
   out.put_vector(snapshot.wall_contacts.tangential);
-  out.put_vector(snapshot.wall_contacts.conductance);
+  out.put_vector(snapshot.wall_contacts.contact_radius);
   put_counters(out, snapshot.counters);
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
@@ -422,9 +421,12 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
 
   // Version and settings.
   const auto version = load<std::uint32_t>(bytes, kVersionOffset);
-  if (version < 1 || version > kCheckpointVersion)
-    throw CheckpointError(fmt::format("{}: version {}, this build reads versions 1 to {}", file,
-                                      version, kCheckpointVersion));
+  if (version >= 1 && version < kCheckpointVersion)
+    throw CheckpointError(fmt::format("{}: version {}, this build reads version {}: {}", file,
+                                      version, kCheckpointVersion, kOlderCheckpointAdvice));
+  if (version != kCheckpointVersion)
+    throw CheckpointError(fmt::format("{}: version {}, this build reads version {}", file, version,
+                                      kCheckpointVersion));
   const auto settings = load<std::uint64_t>(bytes, kSettingsHashOffset);
   if (expected_settings_hash != 0 && settings != expected_settings_hash)
     throw CheckpointError(fmt::format(
@@ -446,27 +448,20 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
     snapshot.walls.push_back(get_wall(in));
   snapshot.neighbors = get_neighbors(in);
   snapshot.wall_contacts.tangential = in.get_vector<Vec3>("wall_tangential");
-  snapshot.wall_contacts.conductance = in.get_vector<double>("wall_conductance");
+  snapshot.wall_contacts.contact_radius = in.get_vector<double>("wall_contact_radius");
   snapshot.counters = get_counters(in);
-  if (version < 4)
-    in.get<std::uint64_t>("random_state");  // never used
   const auto has_tool = in.get<std::uint8_t>("the tool flag");
   if (has_tool > 1)
     in.damaged(fmt::format("tool flag {} is neither 0 nor 1", has_tool));
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
-  std::string_view driver_state;
-  if (version >= 3) {
-    snapshot.sleep.asleep = in.get_vector<std::uint8_t>("asleep");
-    snapshot.sleep.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
-  }
-  if (version >= 2) {
-    const auto length = in.get<std::uint64_t>("the driver state length");
-    if (length > in.remaining())
-      in.damaged(
-          fmt::format("driver state of {} bytes, more than the {} left", length, in.remaining()));
-    driver_state = in.get_bytes(length, "the driver state");
-  }
+  snapshot.sleep.asleep = in.get_vector<std::uint8_t>("asleep");
+  snapshot.sleep.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
+  const auto length = in.get<std::uint64_t>("the driver state length");
+  if (length > in.remaining())
+    in.damaged(
+        fmt::format("driver state of {} bytes, more than the {} left", length, in.remaining()));
+  const std::string_view driver_state = in.get_bytes(length, "the driver state");
   if (in.remaining() != 0)
     in.damaged(fmt::format("{} bytes after the payload", in.remaining()));
 

@@ -20,10 +20,15 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Version 2 added the driver's state after the snapshot, version 3 the
-// sleeping state before it (older files are read as having none); version 4
-// dropped a random-number state that nothing used (older files' is skipped).
-inline constexpr std::uint32_t kCheckpointVersion = 4;
+// Version 5: the contacts hold their contact radius where versions 1 to 4
+// held their conductance. A conductance cannot be turned back into its radius
+// to the bit, so older files are refused (kOlderCheckpointAdvice says what to
+// do); the sample cache keys its samples by the version, so a cached sample
+// of an older version is prepared again.
+inline constexpr std::uint32_t kCheckpointVersion = 5;
+inline constexpr const char* kOlderCheckpointAdvice =
+    "it was written by a build before contacts kept their contact radius (commit 5330fd7 "
+    "or earlier): continue the run with that build, or start it again";
 
 struct CheckpointHeader {
   std::uint32_t version = kCheckpointVersion;
@@ -40,7 +45,7 @@ struct CheckpointHeader {
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const SimulationSnapshot& snapshot);
 
-// Reads a checkpoint (versions 1 to 4). Throws CheckpointError for a missing,
+// Reads a checkpoint (version 5). Throws CheckpointError for a missing,
 // truncated or edited file (checksum), another version, or, when
 // `expected_settings_hash` is not zero, a settings hash that differs.
 SimulationSnapshot read_checkpoint(const std::filesystem::path& path,

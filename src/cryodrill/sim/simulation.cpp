@@ -171,8 +171,8 @@ Diagnostics Simulation::diagnostics() const {
                         p.temperature[i];
   }
   d.mean_temperature_k /= static_cast<double>(p.size());
-  for (double h : state_.neighbors.conductance)
-    d.contacts += h > 0.0 ? 1 : 0;
+  for (double a : state_.neighbors.contact_radius)
+    d.contacts += a > 0.0 ? 1 : 0;
   const std::vector<Wall>& walls = state_.walls;
   for (std::size_t s = 0; s < state_.wall_contacts.tangential.size(); ++s) {
     const std::size_t i = s / walls.size(), w = s % walls.size();
@@ -221,8 +221,8 @@ void Simulation::restore(SimulationSnapshot s) {
   const std::size_t walls = state_.walls.size();
   const std::size_t pairs = s.neighbors.partner.size();
   if (n == 0 || s.walls.size() != walls || s.wall_contacts.tangential.size() != n * walls ||
-      s.wall_contacts.conductance.size() != n * walls || s.neighbors.row_start.size() != n + 1 ||
-      s.neighbors.tangential.size() != pairs || s.neighbors.conductance.size() != pairs ||
+      s.wall_contacts.contact_radius.size() != n * walls || s.neighbors.row_start.size() != n + 1 ||
+      s.neighbors.tangential.size() != pairs || s.neighbors.contact_radius.size() != pairs ||
       s.neighbors.position_at_build.size() != n ||
       (!s.sleep.asleep.empty() && s.sleep.asleep.size() != n) ||
       (!s.sleep.rest_steps.empty() && s.sleep.rest_steps.size() != n))
@@ -234,8 +234,9 @@ void Simulation::restore(SimulationSnapshot s) {
     if (!tool_)
       throw std::invalid_argument("the snapshot has a tool, this simulation has none");
     const std::size_t elements = tool_->element_count();
-    if (c.tangential.size() != slots || c.normal.size() != slots || c.conductance.size() != slots ||
-        c.element.size() != slots || t.element_heat_w.size() != elements ||
+    if (c.tangential.size() != slots || c.normal.size() != slots ||
+        c.contact_radius.size() != slots || c.element.size() != slots ||
+        t.element_heat_w.size() != elements ||
         (!t.element_temperature_k.empty() && t.element_temperature_k.size() != elements) ||
         std::any_of(c.element.begin(), c.element.end(), [elements](std::int32_t e) {
           return e < 0 || static_cast<std::size_t>(e) >= elements;

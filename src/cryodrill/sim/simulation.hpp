@@ -19,7 +19,7 @@
 // position, its velocity and accumulators are zero, walls and the tool do not
 // act on it, and a pair of two such particles is not evaluated; one touching
 // a moving particle acts on it as an immovable body. Heat still flows on every
-// contact, on the conductance each pair had when it was last evaluated.
+// contact, on the contact radius each pair had when it was last evaluated.
 // docs/model.md gives the rules and why they differ from the paper's.
 //
 // The tool (optional, tool/tool_body.hpp) is a rigid body moved by the

@@ -6,35 +6,28 @@ namespace cryodrill {
 
 void WallContacts::reset(std::size_t particles, std::size_t walls) {
   tangential.assign(particles * walls, Vec3{});
-  conductance.assign(particles * walls, 0.0);
+  contact_radius.assign(particles * walls, 0.0);
 }
 
 void WallContacts::permute(const std::vector<std::uint32_t>& order, std::size_t walls) {
   permute_slots(tangential, order, walls);
-  permute_slots(conductance, order, walls);
+  permute_slots(contact_radius, order, walls);
 }
 
 void ToolContacts::reset(std::size_t particles) {
   tangential.assign(particles * kToolSlots, Vec3{});
   normal.assign(particles * kToolSlots, Vec3{});
-  conductance.assign(particles * kToolSlots, 0.0);
+  contact_radius.assign(particles * kToolSlots, 0.0);
   element.assign(particles * kToolSlots, 0);
   force = Vec3{};
   torque = Vec3{};
   heat_j = 0.0;
 }
 
-void ToolContacts::clear_slot(std::size_t slot) {
-  tangential[slot] = Vec3{};
-  normal[slot] = Vec3{};
-  conductance[slot] = 0.0;
-  element[slot] = 0;
-}
-
 void ToolContacts::permute(const std::vector<std::uint32_t>& order) {
   permute_slots(tangential, order, kToolSlots);
   permute_slots(normal, order, kToolSlots);
-  permute_slots(conductance, order, kToolSlots);
+  permute_slots(contact_radius, order, kToolSlots);
   permute_slots(element, order, kToolSlots);
 }
 

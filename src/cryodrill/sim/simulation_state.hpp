@@ -32,8 +32,8 @@ namespace cryodrill {
 
 // Particle-wall contacts, particle-major: slot i * walls + w.
 struct WallContacts {
-  std::vector<Vec3> tangential;     // m, the spring of each slot
-  std::vector<double> conductance;  // W/K, 2 k* a (0 when apart or the wall is adiabatic)
+  std::vector<Vec3> tangential;        // m, the spring of each slot
+  std::vector<double> contact_radius;  // m (0: apart)
 
   void reset(std::size_t particles, std::size_t walls);
   // Slot k of the result is old particle order[k]'s (each with its walls).
@@ -43,17 +43,22 @@ struct WallContacts {
 // Particle-tool contacts: kToolSlots slots per particle, particle-major
 // (slot i * kToolSlots + s), and what the tool received from them.
 struct ToolContacts {
-  std::vector<Vec3> tangential;       // m, world frame
-  std::vector<Vec3> normal;           // unit, tool frame; zero: the slot is empty
-  std::vector<double> conductance;    // W/K, 2 k* a of the last contact stage
-  std::vector<std::int32_t> element;  // rod element of the contact
-  Vec3 force;                         // N, reaction of the last contact stage
-  Vec3 torque;                        // N m, about the axis point at tip height
-  double heat_j = 0.0;                // J, cumulative, into the tool (heat stage)
+  std::vector<Vec3> tangential;        // m, world frame
+  std::vector<Vec3> normal;            // unit, tool frame; zero: the slot is empty
+  std::vector<double> contact_radius;  // m, of the last contact stage (0: empty)
+  std::vector<std::int32_t> element;   // rod element of the contact
+  Vec3 force;                          // N, reaction of the last contact stage
+  Vec3 torque;                         // N m, about the axis point at tip height
+  double heat_j = 0.0;                 // J, cumulative, into the tool (heat stage)
 
   // Empty slots, zero reaction and heat.
   void reset(std::size_t particles);
-  void clear_slot(std::size_t slot);
+  void clear_slot(std::size_t slot) {
+    tangential[slot] = Vec3{};
+    normal[slot] = Vec3{};
+    contact_radius[slot] = 0.0;
+    element[slot] = 0;
+  }
   void permute(const std::vector<std::uint32_t>& order);
 };
 

@@ -1,6 +1,8 @@
 // The heat update (DESIGN.md 1.3): conduction on every contact (eq. 1 and 2),
 // the explicit temperature update, the walls' and the tool's accounts, and
-// the interval to the next update.
+// the interval to the next update. The contact stages leave each contact's
+// radius a; the conductance H = 2 k* a is made here, from the pair table, so
+// that the mechanical state holds no thermal property.
 #include <algorithm>
 #include <limits>
 
@@ -16,7 +18,8 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
   const std::size_t n = p.size();
   const std::vector<Wall>& walls = state.walls;
   const std::size_t wall_count = walls.size();
-  const std::vector<double>& wall_conductance = state.wall_contacts.conductance;
+  const MaterialTable& materials = model.materials;
+  const std::vector<double>& wall_radius = state.wall_contacts.contact_radius;
   const ToolContacts& tool_contacts = state.tool_contacts;
   std::vector<double>& conductance_sum = scratch.heat.conductance_sum;
   std::vector<double>& wall_heat_flow = scratch.heat.wall_heat_flow;
@@ -36,9 +39,11 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
 
     // Particle-particle conduction (eq. 1), on the contact radii of this step.
     neighbors.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
-      const double h = neighbors.conductance[pair];
-      if (h == 0.0)
+      const double a = neighbors.contact_radius[pair];
+      if (a == 0.0)
         return;
+      const double h =
+          contact_conductance(materials.pair(p.material[i], p.material[j]).conduction_w_mk(), a);
       const double q = contact_heat_flow(h, p.temperature[i], p.temperature[j]);
       p.heat_flow[i] += q;
       p.heat_flow[j] -= q;
@@ -51,10 +56,13 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t w = 0; w < wall_count; ++w) {
-          const double h = wall_conductance[i * wall_count + w];
-          if (h == 0.0)
+          const Wall& wall = walls[w];
+          const double a = wall_radius[i * wall_count + w];
+          if (a == 0.0 || !wall.temperature)
             continue;
-          const double q = contact_heat_flow(h, p.temperature[i], *walls[w].temperature);
+          const double h = contact_conductance(
+              materials.pair(p.material[i], wall.material).conduction_w_mk(), a);
+          const double q = contact_heat_flow(h, p.temperature[i], *wall.temperature);
           p.heat_flow[i] += q;
           wall_heat_flow[i] += q;
           conductance_sum[i] += h;
@@ -66,14 +74,17 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
     // rod element; each slot's flow is kept for the tool's account.
     if (tool_conducts) {
       const std::vector<double>& element_temperature = tool->element_temperature_k;
+      const int tool_material = tool->material();
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot) {
-          const double h = tool_contacts.conductance[slot];
-          if (h == 0.0) {
+          const double a = tool_contacts.contact_radius[slot];
+          if (a == 0.0) {
             slot_heat[slot] = 0.0;
             continue;
           }
+          const double h = contact_conductance(
+              materials.pair(p.material[i], tool_material).conduction_w_mk(), a);
           const double q = contact_heat_flow(h, p.temperature[i],
                                              element_temperature[tool_contacts.element[slot]]);
           p.heat_flow[i] += q;

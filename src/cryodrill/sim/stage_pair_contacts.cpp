@@ -8,7 +8,6 @@
 #include "cryodrill/contact/hertz_mindlin.hpp"
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/sim/stages.hpp"
-#include "cryodrill/thermal/contact_conduction.hpp"
 
 namespace cryodrill {
 namespace {
@@ -21,8 +20,7 @@ void apply_pair_batch(PairBatch& batch, double dt, ParticleStore& p, NeighborLis
   for (std::size_t k = 0; k < b.size; ++k) {
     const std::uint32_t i = batch.first[k], j = batch.second[k];
     neighbors.tangential[batch.pair[k]] = b.spring.get(k);
-    neighbors.conductance[batch.pair[k]] =
-        contact_conductance(batch.conductivity[k], b.contact_radius[k]);
+    neighbors.contact_radius[batch.pair[k]] = b.contact_radius[k];
     // Torque of the tangential force about each centre: (contact - x) x F.
     const Vec3 force = b.force.get(k);
     const Vec3 rolling_torque = b.rolling_torque.get(k);
@@ -87,7 +85,7 @@ void add_pair_contacts(const SimulationModel& model, SimulationState& state, Ste
     }
     if (distance2 >= radius_sum * radius_sum) {
       neighbors.tangential[pair] = Vec3{};
-      neighbors.conductance[pair] = 0.0;
+      neighbors.contact_radius[pair] = 0.0;
       return;
     }
     const double distance = std::sqrt(distance2);
@@ -114,7 +112,6 @@ void add_pair_contacts(const SimulationModel& model, SimulationState& state, Ste
     batch.move_second[k] = move_j;
     batch.arm_first[k] = arm_i;
     batch.arm_second[k] = arm_j;
-    batch.conductivity[k] = pair_constants.conduction_w_mk();
     if (batch.contacts.full())
       apply_pair_batch(batch, dt, p, neighbors);
   };

@@ -10,7 +10,6 @@
 #include "cryodrill/contact/hertz_mindlin.hpp"
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/sim/stages.hpp"
-#include "cryodrill/thermal/contact_conduction.hpp"
 
 namespace cryodrill {
 namespace {
@@ -96,8 +95,7 @@ void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, con
       const std::size_t slot = base + match.slot;
       slots.tangential[slot] = r.tangential_displacement;
       slots.normal[slot] = contact.normal;
-      slots.conductance[slot] =
-          contact_conductance(pair_constants.conduction_w_mk(), r.contact_radius);
+      slots.contact_radius[slot] = r.contact_radius;
       slots.element[slot] = static_cast<std::int32_t>(tool.element_at(contact.point.z));
     }
   }

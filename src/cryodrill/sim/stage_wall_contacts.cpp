@@ -3,7 +3,6 @@
 #include "cryodrill/contact/hertz_mindlin.hpp"
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/sim/stages.hpp"
-#include "cryodrill/thermal/contact_conduction.hpp"
 
 namespace cryodrill {
 
@@ -24,7 +23,7 @@ void add_wall_contacts(const SimulationModel& model, SimulationState& state,
       const WallTouch t = touch(wall, p.position[i], p.radius[i]);
       if (t.overlap <= 0.0) {
         contacts.tangential[slot] = Vec3{};
-        contacts.conductance[slot] = 0.0;
+        contacts.contact_radius[slot] = 0.0;
         continue;
       }
       const double arm = p.radius[i] - t.overlap;
@@ -34,9 +33,7 @@ void add_wall_contacts(const SimulationModel& model, SimulationState& state,
       const PairConstants& pair_constants = model.materials.pair(p.material[i], wall.material);
       const ContactResult r = hertz_mindlin(c, pair_constants, contacts.tangential[slot], dt);
       contacts.tangential[slot] = r.tangential_displacement;
-      contacts.conductance[slot] =
-          wall.temperature ? contact_conductance(pair_constants.conduction_w_mk(), r.contact_radius)
-                           : 0.0;
+      contacts.contact_radius[slot] = r.contact_radius;
       p.force[i] += r.force;
       p.torque[i] += r.rolling_torque - arm * cross(c.normal, r.tangential_force);
     }

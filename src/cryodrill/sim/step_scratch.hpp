@@ -156,7 +156,6 @@ struct PairBatch {
   std::array<std::uint32_t, ContactBatch::kCapacity> first, second, pair;
   std::array<bool, ContactBatch::kCapacity> move_first, move_second;
   std::array<double, ContactBatch::kCapacity> arm_first, arm_second;  // m, centre to contact
-  std::array<double, ContactBatch::kCapacity> conductivity;           // W/(m K)
 };
 
 // Per particle, of the heat stage.
