@@ -201,7 +201,7 @@ TEST_F(ToolCheckpointTest, RestartContinuesBitForBit) {
   EXPECT_EQ(b.element_heat_w, a.element_heat_w);
   EXPECT_EQ(b.contacts.force, a.contacts.force);
   EXPECT_EQ(b.contacts.torque, a.contacts.torque);
-  EXPECT_EQ(b.contacts.heat_j, a.contacts.heat_j);
+  EXPECT_EQ(reread.heat.tool_heat_j, again.heat.tool_heat_j);
 }
 
 TEST(ToolRestore, PreparedSampleTakesATool) {

@@ -217,9 +217,10 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   EXPECT_EQ(read.wall_contacts.contact_radius, written.wall_contacts.contact_radius);
   EXPECT_EQ(read.counters.time_s, written.counters.time_s);
   EXPECT_EQ(read.counters.step_count, written.counters.step_count);
-  EXPECT_EQ(read.counters.thermal_every, written.counters.thermal_every);
-  EXPECT_EQ(read.counters.steps_since_heat, written.counters.steps_since_heat);
-  EXPECT_EQ(read.counters.wall_heat_j, written.counters.wall_heat_j);
+  EXPECT_EQ(read.heat.thermal_every, written.heat.thermal_every);
+  EXPECT_EQ(read.heat.steps_since_heat, written.heat.steps_since_heat);
+  EXPECT_EQ(read.heat.wall_heat_j, written.heat.wall_heat_j);
+  EXPECT_EQ(read.heat.tool_heat_j, written.heat.tool_heat_j);
 
   // Bit for bit: writing what was read gives the same file.
   const fs::path again = dir_ / "again.ckpt";

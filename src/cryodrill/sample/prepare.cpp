@@ -420,8 +420,8 @@ PreparedSample prepare_sample(const Scenario& scenario, const PrepareOptions& op
   out.snapshot = relaxed.snapshot();
   out.snapshot.counters.time_s = 0.0;
   out.snapshot.counters.step_count = 0;
-  out.snapshot.counters.steps_since_heat = 0;
-  out.snapshot.counters.wall_heat_j = 0.0;
+  out.snapshot.heat.steps_since_heat = 0;
+  out.snapshot.heat.wall_heat_j = 0.0;
 
   // The mechanics a run must share to start from this sample.
   std::vector<std::string> names;

@@ -109,7 +109,7 @@ Simulation simulation_from_sample(const Scenario& scenario) {
   }
   snapshot.counters.time_s = 0.0;
   snapshot.counters.step_count = 0;
-  snapshot.counters.wall_heat_j = 0.0;
+  snapshot.heat.wall_heat_j = 0.0;
   sim.restore(std::move(snapshot));
   return sim;
 }

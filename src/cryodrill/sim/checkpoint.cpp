@@ -25,14 +25,14 @@
 //                  vector<Vec3> position_at_build, tangential,
 //                  vector<f64> contact_radius, f64 skin, u64 build_count
 //     vector<Vec3> wall_tangential, vector<f64> wall_contact_radius,
-//     f64 time_s, u64 step_count, i32 thermal_every, i32 steps_since_heat,
-//     f64 wall_heat_j,
+//     counters     f64 time_s, u64 step_count
+//     heat         i32 thermal_every, i32 steps_since_heat, f64 wall_heat_j, tool_heat_j
 //     tool         u8 has_tool (0 or 1); when 1, the ToolState:
 //                  f64 axis_x_m, axis_y_m, tip_height_m, angle_rad,
 //                  angular_velocity_rad_s, feed_velocity_m_s,
 //                  vector<Vec3> tangential, normal, vector<f64> contact_radius,
 //                  vector<i32> element, vector<f64> element_temperature_k,
-//                  element_heat_w, Vec3 force, Vec3 torque, f64 heat_j
+//                  element_heat_w, Vec3 force, Vec3 torque
 //     sleeping     vector<u8> asleep, vector<u32> rest_steps, empty when off
 //     driver state u64 length, then that many bytes
 //                  (CheckpointHeader::driver_state)
@@ -268,22 +268,44 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   return s;
 }
 
+void put_wall_contacts(Writer& out, const WallContacts& c) {
+  out.put_vector(c.tangential);
+  out.put_vector(c.contact_radius);
+}
+
+WallContacts get_wall_contacts(Reader& in) {
+  WallContacts c;
+  c.tangential = in.get_vector<Vec3>("wall_tangential");
+  c.contact_radius = in.get_vector<double>("wall_contact_radius");
+  return c;
+}
+
 void put_counters(Writer& out, const StepCounters& c) {
   out.put(c.time_s);
   out.put(c.step_count);
-  out.put(static_cast<std::int32_t>(c.thermal_every));
-  out.put(static_cast<std::int32_t>(c.steps_since_heat));
-  out.put(c.wall_heat_j);
 }
 
 StepCounters get_counters(Reader& in) {
   StepCounters c;
   c.time_s = in.get<double>("time_s");
   c.step_count = in.get<std::uint64_t>("step_count");
-  c.thermal_every = in.get<std::int32_t>("thermal_every");
-  c.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
-  c.wall_heat_j = in.get<double>("wall_heat_j");
   return c;
+}
+
+void put_heat(Writer& out, const HeatAccount& h) {
+  out.put(static_cast<std::int32_t>(h.thermal_every));
+  out.put(static_cast<std::int32_t>(h.steps_since_heat));
+  out.put(h.wall_heat_j);
+  out.put(h.tool_heat_j);
+}
+
+HeatAccount get_heat(Reader& in) {
+  HeatAccount h;
+  h.thermal_every = in.get<std::int32_t>("thermal_every");
+  h.steps_since_heat = in.get<std::int32_t>("steps_since_heat");
+  h.wall_heat_j = in.get<double>("wall_heat_j");
+  h.tool_heat_j = in.get<double>("tool_heat_j");
+  return h;
 }
 
 void put_tool(Writer& out, const ToolState& t) {
@@ -301,7 +323,6 @@ void put_tool(Writer& out, const ToolState& t) {
   out.put_vector(t.element_heat_w);
   out.put(t.contacts.force);
   out.put(t.contacts.torque);
-  out.put(t.contacts.heat_j);
 }
 
 ToolState get_tool(Reader& in) {
@@ -321,13 +342,24 @@ ToolState get_tool(Reader& in) {
   t.element_heat_w = in.get_vector<double>("tool element_heat_w");
   c.force = in.get<Vec3>("the tool's force");
   c.torque = in.get<Vec3>("the tool's torque");
-  c.heat_j = in.get<double>("the tool's heat_j");
   // The slot arrays have one entry per slot each.
   const std::size_t slots = c.normal.size();
   for (std::size_t size : {c.tangential.size(), c.contact_radius.size(), c.element.size()})
     if (size != slots)
       in.damaged(fmt::format("tool slot arrays of {} and {} entries", slots, size));
   return t;
+}
+
+void put_sleep(Writer& out, const SleepState& s) {
+  out.put_vector(s.asleep);
+  out.put_vector(s.rest_steps);
+}
+
+SleepState get_sleep(Reader& in) {
+  SleepState s;
+  s.asleep = in.get_vector<std::uint8_t>("asleep");
+  s.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
+  return s;
 }
 
 // The whole file's bytes, or CheckpointError when it cannot be read.
@@ -364,14 +396,13 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   for (const Wall& wall : snapshot.walls)
     put_wall(out, wall);
   put_neighbors(out, snapshot.neighbors);
-  out.put_vector(snapshot.wall_contacts.tangential);
-  out.put_vector(snapshot.wall_contacts.contact_radius);
+  put_wall_contacts(out, snapshot.wall_contacts);
   put_counters(out, snapshot.counters);
+  put_heat(out, snapshot.heat);
   out.put(static_cast<std::uint8_t>(snapshot.tool.has_value()));
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
-  out.put_vector(snapshot.sleep.asleep);
-  out.put_vector(snapshot.sleep.rest_steps);
+  put_sleep(out, snapshot.sleep);
   out.put<std::uint64_t>(header.driver_state.size());
   out.put_bytes(header.driver_state);
 
@@ -447,16 +478,15 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   for (std::uint64_t w = 0; w < walls; ++w)
     snapshot.walls.push_back(get_wall(in));
   snapshot.neighbors = get_neighbors(in);
-  snapshot.wall_contacts.tangential = in.get_vector<Vec3>("wall_tangential");
-  snapshot.wall_contacts.contact_radius = in.get_vector<double>("wall_contact_radius");
+  snapshot.wall_contacts = get_wall_contacts(in);
   snapshot.counters = get_counters(in);
+  snapshot.heat = get_heat(in);
   const auto has_tool = in.get<std::uint8_t>("the tool flag");
   if (has_tool > 1)
     in.damaged(fmt::format("tool flag {} is neither 0 nor 1", has_tool));
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
-  snapshot.sleep.asleep = in.get_vector<std::uint8_t>("asleep");
-  snapshot.sleep.rest_steps = in.get_vector<std::uint32_t>("rest_steps");
+  snapshot.sleep = get_sleep(in);
   const auto length = in.get<std::uint64_t>("the driver state length");
   if (length > in.remaining())
     in.damaged(

@@ -131,9 +131,10 @@ void Simulation::step() {
     const StageTimer t = timer(Stage::kDomain);
     update_sleep(model_, tool, state_, scratch_);
   }
-  if (++counters.steps_since_heat >= counters.thermal_every) {
+  HeatAccount& heat = state_.heat;
+  if (++heat.steps_since_heat >= heat.thermal_every) {
     const StageTimer t = timer(Stage::kHeat);
-    update_heat(model_, tool, state_, scratch_, counters.steps_since_heat * dt);
+    update_heat(model_, tool, state_, scratch_, heat.steps_since_heat * dt);
   }
 }
 
@@ -207,6 +208,7 @@ SimulationSnapshot Simulation::snapshot() const {
   s.neighbors = state_.neighbors.snapshot();
   s.wall_contacts = state_.wall_contacts;
   s.counters = state_.counters;
+  s.heat = state_.heat;
   if (tool_)
     s.tool = ToolState{.pose = tool_->pose,
                        .contacts = state_.tool_contacts,
@@ -249,6 +251,7 @@ void Simulation::restore(SimulationSnapshot s) {
   state_.neighbors.restore(std::move(s.neighbors));
   state_.wall_contacts = std::move(s.wall_contacts);
   state_.counters = s.counters;
+  state_.heat = s.heat;
   scratch_.heat.conductance_sum.assign(n, 0.0);
   scratch_.heat.wall_heat_flow.assign(n, 0.0);
   model_.max_radius_m =
@@ -326,6 +329,7 @@ void Simulation::set_tool_pose(const ToolPose& pose) {
 void Simulation::start_tool_contacts() {
   const std::size_t n = state_.particles.size();
   state_.tool_contacts.reset(n);
+  state_.heat.tool_heat_j = 0.0;
   scratch_.tool.reset(n);
   tool_->element_heat_w.assign(tool_->element_count(), 0.0);
   add_tool_contacts(model_, *tool_, state_, scratch_);

@@ -92,9 +92,9 @@ class Simulation {
   double time_step() const { return model_.time_step_s; }
   double skin() const { return model_.skin_m; }
   // Mechanical steps between the last two heat updates (the derived or set N).
-  int thermal_every() const { return state_.counters.thermal_every; }
+  int thermal_every() const { return state_.heat.thermal_every; }
   // Mechanical steps since the last heat update (0 right after one).
-  int steps_since_heat() const { return state_.counters.steps_since_heat; }
+  int steps_since_heat() const { return state_.heat.steps_since_heat; }
 
   const MaterialTable& materials() const { return model_.materials; }
   // The particle store. Beds of kReorderMinParticles or more are sorted in
@@ -131,7 +131,7 @@ class Simulation {
   // Total heat conducted from the particles into the tool since the start, J
   // (positive into the tool). Also summed per element in
   // ToolBody::element_heat_w at each heat update.
-  double tool_heat_j() const { return state_.tool_contacts.heat_j; }
+  double tool_heat_j() const { return state_.heat.tool_heat_j; }
 
   // The dynamic computational domain (DESIGN.md 1.5): from the next step on,
   // particles whose centre lies below z_m are frozen (not integrated). The
@@ -169,7 +169,7 @@ class Simulation {
 
   Diagnostics diagnostics() const;
   // Total heat conducted from walls into particles since the start, J.
-  double wall_heat_j() const { return state_.counters.wall_heat_j; }
+  double wall_heat_j() const { return state_.heat.wall_heat_j; }
   // FNV-1a hash of every particle's position, velocity, angular velocity and
   // temperature bits: equal hashes mean bit-for-bit equal states.
   std::uint64_t state_hash() const;

@@ -21,7 +21,6 @@ void ToolContacts::reset(std::size_t particles) {
   element.assign(particles * kToolSlots, 0);
   force = Vec3{};
   torque = Vec3{};
-  heat_j = 0.0;
 }
 
 void ToolContacts::permute(const std::vector<std::uint32_t>& order) {

@@ -5,14 +5,15 @@
 // checkpoint's reader and writer of that group (sim/checkpoint.cpp), and
 // nothing else.
 //
-//   group            per                   written by the stage
-//   particles        particle              integration (x, v, omega), contacts (F, T), heat (T)
-//   walls            wall                  the caller (pistons move them)
-//   neighbors        pair                  neighbours (the list), pair contacts (spring, H)
-//   wall_contacts    particle x wall       wall contacts
-//   counters         run                   the step (time, steps), heat (interval, wall heat)
-//   tool_contacts    particle x tool slot  tool contacts (slots, reaction), heat (heat into the
-//   tool) sleep            particle              domain (sleeping on only)
+//   group          per                   written by the stage
+//   particles      particle              integration (x, v, omega), contacts (F, T), heat (T)
+//   walls          wall                  the caller (pistons move them)
+//   neighbors      pair                  neighbours (the list), pair contacts (spring, a)
+//   wall_contacts  particle x wall       wall contacts (spring, a)
+//   counters       run                   the step (time, steps)
+//   heat           run                   heat (its interval, heat from the walls, to the tool)
+//   tool_contacts  particle x tool slot  tool contacts (slots, reaction)
+//   sleep          particle              domain (sleeping on only)
 //
 // What the stages derive from the state (which particles move, the kept
 // tool candidates, per-thread batches) is not here: sim/step_scratch.hpp.
@@ -49,9 +50,8 @@ struct ToolContacts {
   std::vector<std::int32_t> element;   // rod element of the contact
   Vec3 force;                          // N, reaction of the last contact stage
   Vec3 torque;                         // N m, about the axis point at tip height
-  double heat_j = 0.0;                 // J, cumulative, into the tool (heat stage)
 
-  // Empty slots, zero reaction and heat.
+  // Empty slots, zero reaction.
   void reset(std::size_t particles);
   void clear_slot(std::size_t slot) {
     tangential[slot] = Vec3{};
@@ -62,13 +62,18 @@ struct ToolContacts {
   void permute(const std::vector<std::uint32_t>& order);
 };
 
-// The run's counters.
+// The run's clock.
 struct StepCounters {
   double time_s = 0.0;
   std::uint64_t step_count = 0;
+};
+
+// The heat updates' rhythm and the heat they have passed to the bodies.
+struct HeatAccount {
   int thermal_every = 1;  // mechanical steps between the last two heat updates
   int steps_since_heat = 0;
-  double wall_heat_j = 0.0;  // J, cumulative, from the walls into the particles (heat stage)
+  double wall_heat_j = 0.0;  // J, cumulative, from the walls into the particles
+  double tool_heat_j = 0.0;  // J, cumulative, from the particles into the tool
 };
 
 // Sleeping, per particle (both empty while sleeping is off).
@@ -97,6 +102,7 @@ struct SimulationState {
   NeighborList neighbors;
   WallContacts wall_contacts;
   StepCounters counters;
+  HeatAccount heat;
   ToolContacts tool_contacts;  // empty without a tool
   SleepState sleep;
 };
@@ -111,6 +117,7 @@ struct SimulationSnapshot {
   NeighborList::Snapshot neighbors;
   WallContacts wall_contacts;
   StepCounters counters;
+  HeatAccount heat;
   std::optional<ToolState> tool;  // none: no tool
   SleepState sleep;
 };

@@ -107,11 +107,11 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
   }
 
   // Heat from the walls, summed in particle order.
-  StepCounters& counters = state.counters;
+  HeatAccount& account = state.heat;
   double wall_heat_w = 0.0;
   for (std::size_t i = 0; i < n && wall_count > 0; ++i)
     wall_heat_w += wall_heat_flow[i];
-  counters.wall_heat_j += dt_heat * wall_heat_w;
+  account.wall_heat_j += dt_heat * wall_heat_w;
 
   // Heat into the tool, per element and in total, summed in particle order:
   // exactly the flows the particles received, negated.
@@ -127,19 +127,19 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
         element_heat[tool_contacts.element[slot]] -= q;
         tool_heat_w -= q;
       }
-      state.tool_contacts.heat_j += dt_heat * tool_heat_w;
+      account.tool_heat_j += dt_heat * tool_heat_w;
     }
   }
 
   // The next interval: set by the scenario, or derived from the bound.
-  counters.steps_since_heat = 0;
+  account.steps_since_heat = 0;
   if (model.fixed_thermal_every > 0) {
-    counters.thermal_every = model.fixed_thermal_every;
+    account.thermal_every = model.fixed_thermal_every;
   } else {
     double steps = kThermalFraction * min_time_constant / model.time_step_s;
     if (model.max_thermal_interval_s > 0.0)
       steps = std::min(steps, model.max_thermal_interval_s / model.time_step_s);
-    counters.thermal_every =
+    account.thermal_every =
         steps >= kMaxThermalEvery ? kMaxThermalEvery : std::max(1, static_cast<int>(steps));
   }
 }

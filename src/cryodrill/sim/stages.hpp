@@ -74,9 +74,9 @@ void update_sleep(const SimulationModel& model, const ToolBody* tool, Simulation
 
 // Conduction over dt_heat (s) on every contact as the last contact stage
 // left it (pairs, walls held at a temperature, the tool's rod elements), on
-// the conductance H = 2 k* a of its radius, then the explicit temperature update; the heat into the
-// walls' and the tool's accounts (and tool->element_heat_w); and the next interval into
-// state.counters.
+// the conductance H = 2 k* a of its radius; then the explicit temperature
+// update, the heat into the walls' and the tool's accounts (state.heat, and
+// tool->element_heat_w), and the next interval (state.heat).
 void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
                  StepScratch& scratch, double dt_heat);
 
