@@ -45,7 +45,9 @@ awk -F, -v ax="$ax" -v ay="$ay" -v hottest="$hottest" 'NR == 1 { next }
         printf "highest particle top within 15 mm of the axis: %.2f mm; beyond 25 mm: %.2f mm\n", near, far }' \
   "$run/particles_final.csv"
 echo "hottest (°C, r mm, z mm):"
-sort -g -r "$hottest" | head -8 | awk '{ printf "  %.1f %.1f %.1f\n", $1, $2, $3 }'
+# awk reads the whole sorted list (head would stop sort with SIGPIPE, which
+# pipefail turns into a failure of the script).
+sort -g -r "$hottest" | awk 'NR <= 8 { printf "  %.1f %.1f %.1f\n", $1, $2, $3 }'
 
 echo
 echo "== summary.json: energies (J), the sample, the soil and the ice"
