@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "cryodrill/particles/random_insertion.hpp"
 #include "support/fixtures.hpp"
 #include "support/mixed_bed.hpp"
+#include "support/small_bed.hpp"
 
 namespace cryodrill {
 namespace {
@@ -31,16 +31,7 @@ Simulation make_bed() {
 
 // A few spheres dropped on a floor: a quick, valid state for the error tests.
 Simulation make_small() {
-  MaterialTable materials = test::soil_and_steel({0.48, 0.5, 0.1});
-  ParticleStore p;
-  RegionSettings region;
-  region.radius_m = 0.004;
-  region.min_m.z = 0.0;
-  region.max_m.z = 0.004;
-  for (const Vec3& x : insert_spheres(region, 20, 0.5e-3, 3))
-    p.add(materials, 0, 0.5e-3, x, 250.0);
-  return Simulation(std::move(materials), std::move(p), {test::floor_wall(1, 80.0)},
-                    SimulationConfig{});
+  return test::small_bed(test::soil_and_steel({0.48, 0.5, 0.1}));
 }
 
 std::string read_bytes(const fs::path& path) {

@@ -11,32 +11,23 @@
 #include <cstddef>
 #include <vector>
 
-#include "cryodrill/particles/random_insertion.hpp"
 #include "cryodrill/sim/simulation.hpp"
 #include "cryodrill/thermal/contact_conduction.hpp"
 #include "support/fixtures.hpp"
+#include "support/small_bed.hpp"
 
 namespace cryodrill {
 namespace {
 
-constexpr double kFloorK = 80.0;
-constexpr double kParticleK = 250.0;
+constexpr double kFloorK = 80.0;  // test::small_bed's floor
 
-// Spheres dropped on a floor held at 80 K, with heat at every step; the
-// soil's conductivity is the only thing that varies.
+// test::small_bed thrown at its floor, with heat at every step; the soil's
+// conductivity is the only thing that varies.
 Simulation small_bed(double soil_conductivity_w_mk) {
-  MaterialTable materials =
-      test::soil_and_steel({0.48, 0.5, 0.1}, test::soil(soil_conductivity_w_mk));
-  ParticleStore p;
-  RegionSettings region;
-  region.radius_m = 0.004;
-  region.min_m.z = 0.0;
-  region.max_m.z = 0.004;
-  for (const Vec3& x : insert_spheres(region, 20, 0.5e-3, 3))
-    p.add(materials, 0, 0.5e-3, x, kParticleK, {0.0, 0.0, -0.2});
   SimulationConfig config;
   config.thermal_every = 1;
-  return Simulation(std::move(materials), std::move(p), {test::floor_wall(1, kFloorK)}, config);
+  return test::small_bed(test::soil_and_steel({0.48, 0.5, 0.1}, test::soil(soil_conductivity_w_mk)),
+                         config, {0.0, 0.0, -0.2});
 }
 
 constexpr int kSteps = 30000;  // enough for the spheres to land on the floor
