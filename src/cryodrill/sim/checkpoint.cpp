@@ -34,6 +34,9 @@
 //                  vector<i32> element, vector<f64> element_temperature_k,
 //                  element_heat_w, Vec3 force, Vec3 torque
 //     sleeping     vector<u8> asleep, vector<u32> rest_steps, empty when off
+//     fields       u64 count of further thermal fields, then for each:
+//                  vector<f64> temperature_k, its heat (as above),
+//                  vector<f64> element_temperature_k, element_heat_w
 //     driver state u64 length, then that many bytes
 //                  (CheckpointHeader::driver_state)
 //   trailer
@@ -362,6 +365,33 @@ SleepState get_sleep(Reader& in) {
   return s;
 }
 
+void put_fields(Writer& out, const std::vector<ThermalField>& fields) {
+  out.put<std::uint64_t>(fields.size());
+  for (const ThermalField& f : fields) {
+    out.put_vector(f.temperature_k);
+    put_heat(out, f.heat);
+    out.put_vector(f.element_temperature_k);
+    out.put_vector(f.element_heat_w);
+  }
+}
+
+std::vector<ThermalField> get_fields(Reader& in) {
+  const auto count = in.get<std::uint64_t>("the thermal field count");
+  // Each field takes at least its three counts and its account.
+  constexpr std::size_t kFieldBytes = 3 * 8 + 2 * 4 + 2 * 8;
+  if (count > in.remaining() / kFieldBytes)
+    in.damaged(
+        fmt::format("{} thermal fields, more than the {} bytes left", count, in.remaining()));
+  std::vector<ThermalField> fields(count);
+  for (ThermalField& f : fields) {
+    f.temperature_k = in.get_vector<double>("a thermal field's temperature_k");
+    f.heat = get_heat(in);
+    f.element_temperature_k = in.get_vector<double>("a thermal field's element_temperature_k");
+    f.element_heat_w = in.get_vector<double>("a thermal field's element_heat_w");
+  }
+  return fields;
+}
+
 // The whole file's bytes, or CheckpointError when it cannot be read.
 std::string read_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -403,6 +433,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
   if (snapshot.tool)
     put_tool(out, *snapshot.tool);
   put_sleep(out, snapshot.sleep);
+  put_fields(out, snapshot.fields);
   out.put<std::uint64_t>(header.driver_state.size());
   out.put_bytes(header.driver_state);
 
@@ -487,6 +518,7 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
   snapshot.sleep = get_sleep(in);
+  snapshot.fields = get_fields(in);
   const auto length = in.get<std::uint64_t>("the driver state length");
   if (length > in.remaining())
     in.damaged(

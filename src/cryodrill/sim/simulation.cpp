@@ -93,8 +93,17 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
 void Simulation::step() {
   const double dt = model_.time_step_s;
   ToolBody* tool = mutable_tool();
-  if (tool)
+  if (tool) {
     check_element_temperatures(*tool);
+    for (std::size_t f = 1; f < thermal_field_count(); ++f) {
+      const std::vector<double>& elements = state_.fields[f - 1].element_temperature_k;
+      if (!elements.empty() && elements.size() != tool->element_count())
+        throw std::invalid_argument("thermal field " + std::to_string(f) +
+                                    "'s element_temperature_k has " +
+                                    std::to_string(elements.size()) + " entries for " +
+                                    std::to_string(tool->element_count()) + " rod elements");
+    }
+  }
   auto timer = [this](Stage stage) { return StageTimer(stage_seconds_[static_cast<int>(stage)]); };
   {
     const StageTimer t = timer(Stage::kDomain);
@@ -135,6 +144,13 @@ void Simulation::step() {
   if (++heat.steps_since_heat >= heat.thermal_every) {
     const StageTimer t = timer(Stage::kHeat);
     update_heat(model_, tool, state_, scratch_, heat.steps_since_heat * dt);
+  }
+  for (std::size_t f = 1; f < thermal_field_count(); ++f) {
+    HeatAccount& field_heat = state_.fields[f - 1].heat;
+    if (++field_heat.steps_since_heat >= field_heat.thermal_every) {
+      const StageTimer t = timer(Stage::kHeat);
+      update_field_heat(model_, tool, state_, scratch_, f, field_heat.steps_since_heat * dt);
+    }
   }
 }
 
@@ -198,6 +214,8 @@ std::uint64_t Simulation::state_hash() const {
   mix(p.velocity.data(), p.velocity.size() * sizeof(Vec3));
   mix(p.angular_velocity.data(), p.angular_velocity.size() * sizeof(Vec3));
   mix(p.temperature.data(), p.temperature.size() * sizeof(double));
+  for (const ThermalField& field : state_.fields)
+    mix(field.temperature_k.data(), field.temperature_k.size() * sizeof(double));
   return hash;
 }
 
@@ -215,6 +233,7 @@ SimulationSnapshot Simulation::snapshot() const {
                        .element_temperature_k = tool_->element_temperature_k,
                        .element_heat_w = tool_->element_heat_w};
   s.sleep = state_.sleep;
+  s.fields = state_.fields;
   return s;
 }
 
@@ -229,6 +248,13 @@ void Simulation::restore(SimulationSnapshot s) {
       (!s.sleep.asleep.empty() && s.sleep.asleep.size() != n) ||
       (!s.sleep.rest_steps.empty() && s.sleep.rest_steps.size() != n))
     throw std::invalid_argument("the snapshot does not match this simulation's layout");
+  if (s.fields.size() != state_.fields.size())
+    throw std::invalid_argument("the snapshot has " + std::to_string(s.fields.size() + 1) +
+                                " thermal fields, this simulation " +
+                                std::to_string(state_.fields.size() + 1));
+  for (const ThermalField& field : s.fields)
+    if (field.temperature_k.size() != n)
+      throw std::invalid_argument("a thermal field of the snapshot does not match its particles");
   if (s.tool) {
     const ToolState& t = *s.tool;
     const ToolContacts& c = t.contacts;
@@ -245,6 +271,11 @@ void Simulation::restore(SimulationSnapshot s) {
         }))
       throw std::invalid_argument(
           "the snapshot's tool state does not match this simulation's tool");
+    for (const ThermalField& field : s.fields)
+      if (field.element_heat_w.size() != elements ||
+          (!field.element_temperature_k.empty() && field.element_temperature_k.size() != elements))
+        throw std::invalid_argument(
+            "a thermal field's rod elements in the snapshot do not match this simulation's tool");
   }
   state_.particles = std::move(s.particles);
   state_.walls = std::move(s.walls);
@@ -252,8 +283,11 @@ void Simulation::restore(SimulationSnapshot s) {
   state_.wall_contacts = std::move(s.wall_contacts);
   state_.counters = s.counters;
   state_.heat = s.heat;
+  state_.fields = std::move(s.fields);
   scratch_.heat.conductance_sum.assign(n, 0.0);
   scratch_.heat.wall_heat_flow.assign(n, 0.0);
+  if (!state_.fields.empty())
+    scratch_.heat.field_heat_flow.assign(n, 0.0);
   model_.max_radius_m =
       *std::max_element(state_.particles.radius.begin(), state_.particles.radius.end());
 
@@ -326,12 +360,64 @@ void Simulation::set_tool_pose(const ToolPose& pose) {
   tool_->pose = pose;
 }
 
+namespace {
+
+// Whether two material tables give the same mechanics: the same materials'
+// density, moduli and Poisson ratio, and the same pair constants but for
+// conduction.
+bool same_mechanics(const MaterialTable& a, const MaterialTable& b) {
+  if (a.size() != b.size())
+    return false;
+  for (int m = 0; m < a.size(); ++m)
+    if (a[m].density_kg_m3 != b[m].density_kg_m3 ||
+        a[m].shear_modulus_pa != b[m].shear_modulus_pa || a[m].poisson_ratio != b[m].poisson_ratio)
+      return false;
+  for (int i = 0; i < a.size(); ++i)
+    for (int j = 0; j < a.size(); ++j) {
+      const PairConstants& x = a.pair(i, j);
+      const PairConstants& y = b.pair(i, j);
+      if (x.declared != y.declared || x.effective_youngs_pa != y.effective_youngs_pa ||
+          x.effective_shear_pa != y.effective_shear_pa ||
+          x.stiffness_ratio_sqrt != y.stiffness_ratio_sqrt || x.friction != y.friction ||
+          x.damping_beta != y.damping_beta || x.rolling_friction != y.rolling_friction)
+        return false;
+    }
+  return true;
+}
+
+}  // namespace
+
+std::size_t Simulation::add_thermal_field(MaterialTable materials,
+                                          std::vector<double> temperature_k) {
+  const std::size_t n = state_.particles.size();
+  if (temperature_k.size() != n)
+    throw std::invalid_argument("a thermal field needs one temperature per particle (" +
+                                std::to_string(temperature_k.size()) + " for " + std::to_string(n) +
+                                ")");
+  if (!same_mechanics(materials, model_.materials))
+    throw std::invalid_argument(
+        "a thermal field's materials must have the simulation's mechanical constants (density, "
+        "shear modulus, Poisson ratio, friction, restitution): only k and c may differ");
+  model_.field_materials.push_back(std::move(materials));
+  ThermalField& field = state_.fields.emplace_back();
+  field.temperature_k = std::move(temperature_k);
+  if (tool_)
+    field.element_heat_w.assign(tool_->element_count(), 0.0);
+  scratch_.heat.field_heat_flow.assign(n, 0.0);
+  // Its first interval, as the constructor finds field 0's.
+  const std::size_t f = state_.fields.size();
+  update_field_heat(model_, tool(), state_, scratch_, f, 0.0);
+  return f;
+}
+
 void Simulation::start_tool_contacts() {
   const std::size_t n = state_.particles.size();
   state_.tool_contacts.reset(n);
   state_.heat.tool_heat_j = 0.0;
   scratch_.tool.reset(n);
   tool_->element_heat_w.assign(tool_->element_count(), 0.0);
+  for (ThermalField& field : state_.fields)
+    field.element_heat_w.assign(tool_->element_count(), 0.0);
   add_tool_contacts(model_, *tool_, state_, scratch_);
 }
 

@@ -157,6 +157,23 @@ class Simulation {
   // list with at least one integrated particle.
   std::size_t evaluated_pairs() const { return scratch_.evaluated_pairs; }
 
+  // Further thermal fields (several cases on one mechanical run,
+  // docs/speed.md): add_thermal_field adds field 1, 2, ... with its own
+  // materials and initial particle temperatures (K, in store order), and
+  // returns its index. The materials must be this simulation's but for the
+  // thermal constants (conductivity, its shear modulus, heat capacity): the
+  // field shares the contacts. Its heat updates run on their own interval
+  // over the same contacts, and give it the temperatures a simulation with
+  // its materials alone would have, bit for bit. Its rod elements are set in
+  // mutable_thermal_field(f).element_temperature_k, as the ToolBody's for
+  // field 0. Throws std::invalid_argument for other mechanical constants or
+  // a temperature count that is not the particle count.
+  std::size_t add_thermal_field(MaterialTable materials, std::vector<double> temperature_k);
+  std::size_t thermal_field_count() const { return 1 + state_.fields.size(); }
+  // Field f >= 1 (field 0 is particles().temperature and the accounts above).
+  const ThermalField& thermal_field(std::size_t f) const { return state_.fields.at(f - 1); }
+  ThermalField& mutable_thermal_field(std::size_t f) { return state_.fields.at(f - 1); }
+
   SimulationSnapshot snapshot() const;
   // Replaces the whole evolving state. Throws std::invalid_argument when the
   // snapshot does not fit (particle or wall count, array sizes, a tool in the
@@ -171,7 +188,8 @@ class Simulation {
   // Total heat conducted from walls into particles since the start, J.
   double wall_heat_j() const { return state_.heat.wall_heat_j; }
   // FNV-1a hash of every particle's position, velocity, angular velocity and
-  // temperature bits: equal hashes mean bit-for-bit equal states.
+  // temperature bits (and those of every further thermal field): equal
+  // hashes mean bit-for-bit equal states.
   std::uint64_t state_hash() const;
   // Wall-clock seconds spent in each stage so far.
   const std::array<double, static_cast<int>(Stage::kCount)>& stage_seconds() const {

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "cryodrill/materials/material_table.hpp"
 #include "cryodrill/math/vec3.hpp"
@@ -36,6 +37,9 @@ struct SimulationModel {
   double max_thermal_interval_s = 0.0;  // 0: none
   SleepSettings sleep;
   std::uint32_t sleep_after_steps = 0;  // rest_time_s in steps (sleeping on)
+  // The materials of thermal fields 1, 2, ... (SimulationState::fields): the
+  // same mechanical constants as `materials`, their own k and c.
+  std::vector<MaterialTable> field_materials;
 };
 
 // Rayleigh time of a sphere: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).

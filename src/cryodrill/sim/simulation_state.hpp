@@ -14,6 +14,7 @@
 //   heat           run                   heat (its interval, heat from the walls, to the tool)
 //   tool_contacts  particle x tool slot  tool contacts (slots, reaction)
 //   sleep          particle              domain (sleeping on only)
+//   fields         particle, per field   heat (each further thermal field's T and account)
 //
 // What the stages derive from the state (which particles move, the kept
 // tool candidates, per-thread batches) is not here: sim/step_scratch.hpp.
@@ -30,6 +31,31 @@
 #include "cryodrill/tool/tool_body.hpp"
 
 namespace cryodrill {
+
+// Carries values[order[k]] to values[k] (order: a permutation of the
+// indices); empty values (a group that is off) stay empty.
+template <class T>
+void permute_values(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
+  if (values.empty())
+    return;
+  std::vector<T> permuted(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    permuted[k] = values[order[k]];
+  values.swap(permuted);
+}
+
+// The same for `per` consecutive values per index (particle-major slots).
+template <class T>
+void permute_slots(std::vector<T>& values, const std::vector<std::uint32_t>& order,
+                   std::size_t per) {
+  if (values.empty())
+    return;
+  std::vector<T> permuted(values.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t s = 0; s < per; ++s)
+      permuted[k * per + s] = values[order[k] * per + s];
+  values.swap(permuted);
+}
 
 // Particle-wall contacts, particle-major: slot i * walls + w.
 struct WallContacts {
@@ -85,6 +111,23 @@ struct SleepState {
   void permute(const std::vector<std::uint32_t>& order);
 };
 
+// A further thermal field (several cases on one mechanical run,
+// docs/speed.md): the particle temperatures of another case on the same
+// mechanics, which the heat stage advances over the same contacts with that
+// case's conductivities and heat capacities (SimulationModel::field_materials)
+// on its own interval. Field 0 is the particles' own temperature.
+struct ThermalField {
+  std::vector<double> temperature_k;  // per particle
+  HeatAccount heat;
+  // The tool's rod elements in this field: their temperatures as the
+  // field's driver set them (empty: the tool does not conduct), and the heat
+  // of the last heat update, W.
+  std::vector<double> element_temperature_k;
+  std::vector<double> element_heat_w;
+
+  void permute(const std::vector<std::uint32_t>& order) { permute_values(temperature_k, order); }
+};
+
 // The tool's part of a snapshot: its pose, its contacts, and its rod
 // elements' temperatures (as its driver set them) and heat (of the last heat
 // update), which live on the ToolBody.
@@ -105,6 +148,7 @@ struct SimulationState {
   HeatAccount heat;
   ToolContacts tool_contacts;  // empty without a tool
   SleepState sleep;
+  std::vector<ThermalField> fields;  // fields 1, 2, ... (none: field 0 only)
 };
 
 // The same as a snapshot: the neighbour list as its complete listing, and
@@ -120,31 +164,7 @@ struct SimulationSnapshot {
   HeatAccount heat;
   std::optional<ToolState> tool;  // none: no tool
   SleepState sleep;
+  std::vector<ThermalField> fields;
 };
-
-// Carries values[order[k]] to values[k] (order: a permutation of the
-// indices); empty values (a group that is off) stay empty.
-template <class T>
-void permute_values(std::vector<T>& values, const std::vector<std::uint32_t>& order) {
-  if (values.empty())
-    return;
-  std::vector<T> permuted(values.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    permuted[k] = values[order[k]];
-  values.swap(permuted);
-}
-
-// The same for `per` consecutive values per index (particle-major slots).
-template <class T>
-void permute_slots(std::vector<T>& values, const std::vector<std::uint32_t>& order,
-                   std::size_t per) {
-  if (values.empty())
-    return;
-  std::vector<T> permuted(values.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t s = 0; s < per; ++s)
-      permuted[k * per + s] = values[order[k] * per + s];
-  values.swap(permuted);
-}
 
 }  // namespace cryodrill

@@ -12,13 +12,30 @@
 
 namespace cryodrill {
 
-void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
-                 StepScratch& scratch, double dt_heat) {
-  ParticleStore& p = state.particles;
+namespace {
+
+// What one heat update advances: a field's materials (k and c),
+// temperatures, heat flow buffer and account, and the tool's rod elements
+// in that field (both null without a tool) and the tool's material.
+struct HeatTarget {
+  const MaterialTable& materials;
+  std::vector<double>& temperature;
+  std::vector<double>& heat_flow;
+  HeatAccount& heat;
+  const std::vector<double>* element_temperature;
+  std::vector<double>* element_heat;
+  int tool_material = -1;
+};
+
+void advance_heat(const SimulationModel& model, const HeatTarget& target,
+                  const SimulationState& state, StepScratch& scratch, double dt_heat) {
+  const ParticleStore& p = state.particles;
+  std::vector<double>& temperature = target.temperature;
+  std::vector<double>& heat_flow = target.heat_flow;
   const std::size_t n = p.size();
   const std::vector<Wall>& walls = state.walls;
   const std::size_t wall_count = walls.size();
-  const MaterialTable& materials = model.materials;
+  const MaterialTable& materials = target.materials;
   const std::vector<double>& wall_radius = state.wall_contacts.contact_radius;
   const ToolContacts& tool_contacts = state.tool_contacts;
   std::vector<double>& conductance_sum = scratch.heat.conductance_sum;
@@ -26,13 +43,14 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
   std::vector<double>& slot_heat = scratch.tool.slot_heat;
   const NeighborList& neighbors = state.neighbors;
   double min_time_constant = std::numeric_limits<double>::max();
-  const bool tool_conducts = tool != nullptr && !tool->element_temperature_k.empty();
+  const bool tool_conducts =
+      target.element_temperature != nullptr && !target.element_temperature->empty();
 
 #pragma omp parallel if (n >= kParallelMinParticles)
   {
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      p.heat_flow[i] = 0.0;
+      heat_flow[i] = 0.0;
       conductance_sum[i] = 0.0;
       wall_heat_flow[i] = 0.0;
     }
@@ -44,9 +62,9 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
         return;
       const double h =
           contact_conductance(materials.pair(p.material[i], p.material[j]).conduction_w_mk(), a);
-      const double q = contact_heat_flow(h, p.temperature[i], p.temperature[j]);
-      p.heat_flow[i] += q;
-      p.heat_flow[j] -= q;
+      const double q = contact_heat_flow(h, temperature[i], temperature[j]);
+      heat_flow[i] += q;
+      heat_flow[j] -= q;
       conductance_sum[i] += h;
       conductance_sum[j] += h;
     });
@@ -62,8 +80,8 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
             continue;
           const double h = contact_conductance(
               materials.pair(p.material[i], wall.material).conduction_w_mk(), a);
-          const double q = contact_heat_flow(h, p.temperature[i], *wall.temperature);
-          p.heat_flow[i] += q;
+          const double q = contact_heat_flow(h, temperature[i], *wall.temperature);
+          heat_flow[i] += q;
           wall_heat_flow[i] += q;
           conductance_sum[i] += h;
         }
@@ -73,8 +91,8 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
     // Particle-tool conduction (eq. 2) at the temperature of each contact's
     // rod element; each slot's flow is kept for the tool's account.
     if (tool_conducts) {
-      const std::vector<double>& element_temperature = tool->element_temperature_k;
-      const int tool_material = tool->material();
+      const std::vector<double>& element_temperature = *target.element_temperature;
+      const int tool_material = target.tool_material;
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot) {
@@ -85,9 +103,9 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
           }
           const double h = contact_conductance(
               materials.pair(p.material[i], tool_material).conduction_w_mk(), a);
-          const double q = contact_heat_flow(h, p.temperature[i],
+          const double q = contact_heat_flow(h, temperature[i],
                                              element_temperature[tool_contacts.element[slot]]);
-          p.heat_flow[i] += q;
+          heat_flow[i] += q;
           slot_heat[slot] = q;
           conductance_sum[i] += h;
         }
@@ -99,15 +117,15 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
 #pragma omp for schedule(static) reduction(min : min_time_constant)
     for (std::size_t i = 0; i < n; ++i) {
       const double heat_capacity =
-          p.mass[i] * model.materials[p.material[i]].heat_capacity.at(p.temperature[i]);
-      p.temperature[i] += dt_heat * p.heat_flow[i] / heat_capacity;
+          p.mass[i] * materials[p.material[i]].heat_capacity.at(temperature[i]);
+      temperature[i] += dt_heat * heat_flow[i] / heat_capacity;
       if (conductance_sum[i] > 0.0)
         min_time_constant = std::min(min_time_constant, heat_capacity / conductance_sum[i]);
     }
   }
 
   // Heat from the walls, summed in particle order.
-  HeatAccount& account = state.heat;
+  HeatAccount& account = target.heat;
   double wall_heat_w = 0.0;
   for (std::size_t i = 0; i < n && wall_count > 0; ++i)
     wall_heat_w += wall_heat_flow[i];
@@ -115,8 +133,8 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
 
   // Heat into the tool, per element and in total, summed in particle order:
   // exactly the flows the particles received, negated.
-  if (tool) {
-    std::vector<double>& element_heat = tool->element_heat_w;
+  if (target.element_heat != nullptr) {
+    std::vector<double>& element_heat = *target.element_heat;
     std::fill(element_heat.begin(), element_heat.end(), 0.0);
     if (tool_conducts) {
       double tool_heat_w = 0.0;
@@ -142,6 +160,33 @@ void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& 
     account.thermal_every =
         steps >= kMaxThermalEvery ? kMaxThermalEvery : std::max(1, static_cast<int>(steps));
   }
+}
+
+}  // namespace
+
+void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
+                 StepScratch& scratch, double dt_heat) {
+  const HeatTarget target{model.materials,
+                          state.particles.temperature,
+                          state.particles.heat_flow,
+                          state.heat,
+                          tool ? &tool->element_temperature_k : nullptr,
+                          tool ? &tool->element_heat_w : nullptr,
+                          tool ? tool->material() : -1};
+  advance_heat(model, target, state, scratch, dt_heat);
+}
+
+void update_field_heat(const SimulationModel& model, const ToolBody* tool, SimulationState& state,
+                       StepScratch& scratch, std::size_t field, double dt_heat) {
+  ThermalField& f = state.fields[field - 1];
+  const HeatTarget target{model.field_materials[field - 1],
+                          f.temperature_k,
+                          scratch.heat.field_heat_flow,
+                          f.heat,
+                          tool ? &f.element_temperature_k : nullptr,
+                          tool ? &f.element_heat_w : nullptr,
+                          tool ? tool->material() : -1};
+  advance_heat(model, target, state, scratch, dt_heat);
 }
 
 }  // namespace cryodrill

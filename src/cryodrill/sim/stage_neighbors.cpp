@@ -43,6 +43,8 @@ void rebuild_neighbors(const SimulationModel& model, const ToolBody* tool, Simul
     active.sort_frozen(state.particles.position);
   }
   state.sleep.permute(order);
+  for (ThermalField& field : state.fields)
+    field.permute(order);
   permute_values(scratch.wake.flag, order);
   state.wall_contacts.permute(order, state.walls.size());
   if (tool) {

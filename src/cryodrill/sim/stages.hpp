@@ -79,5 +79,10 @@ void update_sleep(const SimulationModel& model, const ToolBody* tool, Simulation
 // tool->element_heat_w), and the next interval (state.heat).
 void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
                  StepScratch& scratch, double dt_heat);
+// The same for thermal field `field` (1, 2, ...: state.fields[field - 1],
+// with model.field_materials[field - 1]), into its own account and rod
+// elements.
+void update_field_heat(const SimulationModel& model, const ToolBody* tool, SimulationState& state,
+                       StepScratch& scratch, std::size_t field, double dt_heat);
 
 }  // namespace cryodrill

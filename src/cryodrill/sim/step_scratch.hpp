@@ -162,6 +162,7 @@ struct PairBatch {
 struct HeatScratch {
   std::vector<double> conductance_sum;  // W/K
   std::vector<double> wall_heat_flow;   // W, from the walls
+  std::vector<double> field_heat_flow;  // W, of a further thermal field's update
 };
 
 struct StepScratch {
