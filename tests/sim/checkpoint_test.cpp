@@ -277,7 +277,7 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 6, this build reads version 5"));
+  EXPECT_TRUE(contains(error_for(path), "version 7, this build reads versions 5 to 6"));
 }
 
 // Versions 1 to 4 held each contact's conductance where version 5 holds its
@@ -291,10 +291,39 @@ TEST_F(CheckpointTest, AnOlderVersionIsRefusedWithWhatToDo) {
     reseal(bytes);
     write_bytes(path, bytes);
     const std::string error = error_for(path);
-    EXPECT_TRUE(contains(error, fmt::format("version {}, this build reads version 5", version)))
+    EXPECT_TRUE(
+        contains(error, fmt::format("version {}, this build reads versions 5 to 6", version)))
         << error;
     EXPECT_TRUE(contains(error, "continue the run with that build")) << error;
   }
+}
+
+// Version 6 added the further thermal fields after the sleeping state: a
+// version 5 file (the runs and cached samples of builds e58715a to b6a45b7)
+// still loads, as having none. It is made here from a version 6 file without
+// fields and without driver state by taking out its field count, the 8 zero
+// bytes before the driver state's length and the trailer.
+TEST_F(CheckpointTest, AVersion5FileLoadsWithoutFields) {
+  const fs::path path = write_small("v6.ckpt");
+  std::string bytes = read_bytes(path);
+  const std::size_t count_at = bytes.size() - 16 - 8 - 8;
+  ASSERT_EQ(bytes.substr(count_at, 16), std::string(16, '\0')) << "no fields, no driver state";
+  bytes.erase(count_at, 8);
+  store<std::uint32_t>(bytes, 16, 5);             // version
+  store<std::uint64_t>(bytes, 28, bytes.size());  // the header's file length
+  reseal(bytes);
+  const fs::path old = dir_ / "v5.ckpt";
+  write_bytes(old, bytes);
+
+  CheckpointHeader header;
+  const SimulationSnapshot read = read_checkpoint(old, 0, &header);
+  EXPECT_EQ(header.version, 5u);
+  EXPECT_TRUE(read.fields.empty());
+  // Written again, it is the version 6 file byte for byte.
+  const fs::path again = dir_ / "again.ckpt";
+  header.version = kCheckpointVersion;
+  write_checkpoint(again, header, read);
+  EXPECT_EQ(read_bytes(again), read_bytes(path));
 }
 
 TEST_F(CheckpointTest, DriverStateRoundTrips) {

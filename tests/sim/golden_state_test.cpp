@@ -73,7 +73,7 @@ void expect_golden(const Golden& expected, MakeHashes make_hashes) {
 // A walled bed: mixed sizes falling onto a cold floor in a cup, heat on.
 TEST(GoldenState, WalledBed) {
   const fs::path dir = test::scratch_dir("golden_walled_bed");
-  expect_golden({0x578fa0225278212d, 0xd290f391a46d61b6}, [&] {
+  expect_golden({0x578fa0225278212d, 0x8d4344e8fd0fd8de}, [&] {
     Simulation sim = test::mixed_bed();
     const double start_mean_k = sim.diagnostics().mean_temperature_k;
     for (int s = 0; s < 2000; ++s)
@@ -97,7 +97,7 @@ rest_time_s = 0.002
 tool_margin_m = 0.002
 )";
   const Scenario scenario = load_scenario_string(text, "case.toml", dir);
-  expect_golden({0x42d996f203fa00cb, 0x5d835211ae7ef306}, [&] {
+  expect_golden({0x42d996f203fa00cb, 0x1ccaa3558fd21f9c}, [&] {
     DrillingRun run = build_drilling_run(scenario, {});
     for (int s = 0; s < 20000; ++s)
       run.step();
@@ -154,7 +154,7 @@ region = { type = "cylinder", radius_m = 0.015, z_min_m = 0.0, z_max_m = 0.014 }
   const std::string csv_source = "[particles]\ncsv = \"bed.csv\"\n";
   drilling.replace(drilling.find(csv_source), csv_source.size(), "[sample]\nfrom = \"bed.ckpt\"\n");
   const Scenario scenario = load_scenario_string(drilling, "case.toml", dir);
-  expect_golden({0x28f1b5cc32cec0e6, 0x8264e643ec0b4128}, [&] {
+  expect_golden({0x28f1b5cc32cec0e6, 0x84454f1340c20f28}, [&] {
     DrillingRun run = build_drilling_run(scenario, {});
     for (int s = 0; s < 25000; ++s)
       run.step();

@@ -53,8 +53,10 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
     material.heat_capacity_j_kgk = MaterialSettings{}.heat_capacity_j_kgk;
     material.heat_capacity_table_k.clear();
   }
-  // A sample is cached as a checkpoint, so one of another version is another sample.
-  return settings_hash(fmt::format("checkpoint version {}\n", kCheckpointVersion) +
+  // A sample is cached as a checkpoint, so one this build cannot read is
+  // another sample (the key names the oldest version it reads: a newer
+  // build that still reads the file finds it).
+  return settings_hash(fmt::format("checkpoint version {}\n", kOldestCheckpointVersion) +
                        hashed_toml(shaping));
 }
 

@@ -1,5 +1,6 @@
-// Checkpoint file format, version 5 (versions 1 to 4, refused: conductances
-// where version 5 has contact radii; checkpoint.hpp).
+// Checkpoint file format, version 6 (version 5: without the fields; versions
+// 1 to 4, refused: conductances where version 5 has contact radii;
+// checkpoint.hpp).
 //
 // Every number is little-endian (the host's order: see the static_assert
 // below); "vector<T>" is a u64 element count followed by the raw elements; a
@@ -34,7 +35,7 @@
 //                  vector<i32> element, vector<f64> element_temperature_k,
 //                  element_heat_w, Vec3 force, Vec3 torque
 //     sleeping     vector<u8> asleep, vector<u32> rest_steps, empty when off
-//     fields       u64 count of further thermal fields, then for each:
+//     fields       (version 6) u64 count of further thermal fields, then for each:
 //                  vector<f64> temperature_k, its heat (as above),
 //                  vector<f64> element_temperature_k, element_heat_w
 //     driver state u64 length, then that many bytes
@@ -483,12 +484,13 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
 
   // Version and settings.
   const auto version = load<std::uint32_t>(bytes, kVersionOffset);
-  if (version >= 1 && version < kCheckpointVersion)
-    throw CheckpointError(fmt::format("{}: version {}, this build reads version {}: {}", file,
-                                      version, kCheckpointVersion, kOlderCheckpointAdvice));
-  if (version != kCheckpointVersion)
-    throw CheckpointError(fmt::format("{}: version {}, this build reads version {}", file, version,
-                                      kCheckpointVersion));
+  if (version >= 1 && version < kOldestCheckpointVersion)
+    throw CheckpointError(fmt::format("{}: version {}, this build reads versions {} to {}: {}",
+                                      file, version, kOldestCheckpointVersion, kCheckpointVersion,
+                                      kOlderCheckpointAdvice));
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion)
+    throw CheckpointError(fmt::format("{}: version {}, this build reads versions {} to {}", file,
+                                      version, kOldestCheckpointVersion, kCheckpointVersion));
   const auto settings = load<std::uint64_t>(bytes, kSettingsHashOffset);
   if (expected_settings_hash != 0 && settings != expected_settings_hash)
     throw CheckpointError(fmt::format(
@@ -518,7 +520,8 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   if (has_tool == 1)
     snapshot.tool = get_tool(in);
   snapshot.sleep = get_sleep(in);
-  snapshot.fields = get_fields(in);
+  if (version >= 6)
+    snapshot.fields = get_fields(in);
   const auto length = in.get<std::uint64_t>("the driver state length");
   if (length > in.remaining())
     in.damaged(

@@ -23,9 +23,12 @@ class CheckpointError : public std::runtime_error {
 // Version 5: the contacts hold their contact radius where versions 1 to 4
 // held their conductance. A conductance cannot be turned back into its radius
 // to the bit, so older files are refused (kOlderCheckpointAdvice says what to
-// do); the sample cache keys its samples by the version, so a cached sample
-// of an older version is prepared again.
-inline constexpr std::uint32_t kCheckpointVersion = 5;
+// do); the sample cache keys its samples by kOldestCheckpointVersion, so a
+// cached sample this build cannot read is prepared again. Version 6 added
+// the further thermal fields at the end of the state (a version 5 file is
+// read as having none).
+inline constexpr std::uint32_t kCheckpointVersion = 6;
+inline constexpr std::uint32_t kOldestCheckpointVersion = 5;
 inline constexpr const char* kOlderCheckpointAdvice =
     "it was written by a build before contacts kept their contact radius (commit 5330fd7 "
     "or earlier): continue the run with that build, or start it again";
@@ -45,7 +48,7 @@ struct CheckpointHeader {
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const SimulationSnapshot& snapshot);
 
-// Reads a checkpoint (version 5). Throws CheckpointError for a missing,
+// Reads a checkpoint (versions 5 and 6). Throws CheckpointError for a missing,
 // truncated or edited file (checksum), another version, or, when
 // `expected_settings_hash` is not zero, a settings hash that differs.
 SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
