@@ -2,7 +2,8 @@
 // auger, spinning and feeding down with its rod elements held warm, ends
 // bit-for-bit in the same state, with the same reaction and tool heat, for 1
 // and 2 threads; a restart from a checkpoint continues bit-for-bit; a
-// prepared sample without a tool restores into a simulation with one.
+// prepared sample without a tool restores into a simulation with one; a
+// further thermal field conducts to the tool as its own simulation would.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
 #include "cryodrill/mesh/auger.hpp"
 #include "cryodrill/particles/random_insertion.hpp"
@@ -48,8 +50,9 @@ ToolPose pose_at(double t) {
 // About 2,500 spheres (more than kReorderMinParticles, so the store and the
 // slots are reordered at rebuilds) with random velocities in a cup on a cold
 // floor, none inside the auger's envelope below the tip's initial height.
-Simulation make_bed(bool with_tool = true) {
-  MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.1});
+Simulation make_bed(bool with_tool = true, double soil_conductivity_w_mk = 2.1) {
+  MaterialTable materials =
+      test::soil_and_steel({0.5, 0.5, 0.1}, test::soil(soil_conductivity_w_mk));
   ParticleStore p;
   RegionSettings region;
   region.radius_m = 0.015;
@@ -220,6 +223,27 @@ TEST(ToolRestore, PreparedSampleTakesATool) {
   // The other way round is refused: the snapshot's tool has nowhere to go.
   Simulation plain = make_bed(false);
   EXPECT_THROW(plain.restore(drilling.snapshot()), std::invalid_argument);
+}
+
+// A further thermal field with another soil k, its rod elements held as the
+// tool's: its temperatures, its heat into the tool and each element's heat
+// are those of a simulation of that k alone, bit for bit.
+TEST(ToolDeterminism, AThermalFieldConductsToTheToolAsItsOwnSimulation) {
+  constexpr double kOtherK = 8.4;
+  Simulation both = make_bed();
+  const std::size_t n = both.particles().size();
+  const std::size_t f = both.add_thermal_field(
+      test::soil_and_steel({0.5, 0.5, 0.1}, test::soil(kOtherK)), std::vector<double>(n, 250.0));
+  both.mutable_thermal_field(f).element_temperature_k = both.tool()->element_temperature_k;
+  Simulation other = make_bed(true, kOtherK);
+  ASSERT_GT(drill(both, 600), 0);
+  drill(other, 600);
+  ASSERT_NE(other.tool_heat_j(), 0.0);
+  const ThermalField& field = both.thermal_field(f);
+  EXPECT_EQ(field.temperature_k, other.particles().temperature);
+  EXPECT_EQ(field.heat.tool_heat_j, other.tool_heat_j());
+  EXPECT_EQ(field.element_heat_w, other.tool()->element_heat_w);
+  EXPECT_NE(field.heat.tool_heat_j, both.tool_heat_j());  // k matters
 }
 
 }  // namespace
