@@ -93,17 +93,8 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
 void Simulation::step() {
   const double dt = model_.time_step_s;
   ToolBody* tool = mutable_tool();
-  if (tool) {
-    check_element_temperatures(*tool);
-    for (std::size_t f = 1; f < thermal_field_count(); ++f) {
-      const std::vector<double>& elements = state_.fields[f - 1].element_temperature_k;
-      if (!elements.empty() && elements.size() != tool->element_count())
-        throw std::invalid_argument("thermal field " + std::to_string(f) +
-                                    "'s element_temperature_k has " +
-                                    std::to_string(elements.size()) + " entries for " +
-                                    std::to_string(tool->element_count()) + " rod elements");
-    }
-  }
+  if (tool)
+    check_field_element_temperatures(*tool);
   auto timer = [this](Stage stage) { return StageTimer(stage_seconds_[static_cast<int>(stage)]); };
   {
     const StageTimer t = timer(Stage::kDomain);
@@ -343,6 +334,18 @@ void Simulation::set_tool(ToolBody tool) {
   check_element_temperatures(tool);
   tool_.emplace(std::move(tool));
   start_tool_contacts();
+}
+
+void Simulation::check_field_element_temperatures(const ToolBody& tool) const {
+  check_element_temperatures(tool);
+  for (std::size_t f = 1; f < thermal_field_count(); ++f) {
+    const std::vector<double>& elements = state_.fields[f - 1].element_temperature_k;
+    if (!elements.empty() && elements.size() != tool.element_count())
+      throw std::invalid_argument("thermal field " + std::to_string(f) +
+                                  "'s element_temperature_k has " +
+                                  std::to_string(elements.size()) + " entries for " +
+                                  std::to_string(tool.element_count()) + " rod elements");
+  }
 }
 
 void Simulation::check_element_temperatures(const ToolBody& tool) {

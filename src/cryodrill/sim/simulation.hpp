@@ -82,7 +82,8 @@ class Simulation {
 
   // Advances one mechanical step of time_step(). With a tool, throws
   // std::invalid_argument first (changing nothing) when its
-  // element_temperature_k is neither empty nor one per element.
+  // element_temperature_k, or a thermal field's, is neither empty nor one per
+  // element.
   void step();
   // Steps until time() >= t_s (the last step is not shortened).
   void run_until(double t_s);
@@ -204,6 +205,8 @@ class Simulation {
   // Throws std::invalid_argument unless the element temperatures are empty
   // or one per element.
   static void check_element_temperatures(const ToolBody& tool);
+  // The same for every thermal field's rod elements too.
+  void check_field_element_temperatures(const ToolBody& tool) const;
 
   SimulationModel model_;
   std::optional<ToolBody> tool_;
