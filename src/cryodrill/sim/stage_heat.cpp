@@ -2,7 +2,9 @@
 // the explicit temperature update, the walls' and the tool's accounts, and
 // the interval to the next update. The contact stages leave each contact's
 // radius a; the conductance H = 2 k* a is made here, from the pair table, so
-// that the mechanical state holds no thermal property.
+// that the mechanical state holds no thermal property and each thermal field
+// (field 0, the particles' own, or a further one) conducts with its own
+// materials over the same contacts.
 #include <algorithm>
 #include <limits>
 
