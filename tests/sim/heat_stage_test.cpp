@@ -19,7 +19,7 @@
 namespace cryodrill {
 namespace {
 
-constexpr double kFloorK = 80.0;  // test::small_bed's floor
+constexpr double kFloorK = test::kSmallBedFloorK;
 
 // test::small_bed thrown at its floor, with heat at every step; the soil's
 // conductivity is the only thing that varies.

@@ -7,6 +7,8 @@
 
 namespace cryodrill::test {
 
+inline constexpr double kSmallBedFloorK = 80.0;  // the floor's temperature, K
+
 // 20 spheres of 0.5 mm (at 250 K unless told), in a cylinder of 4 mm radius just above a
 // steel floor at 80 K; `materials` has the soil at 0 and the steel at 1.
 inline Simulation small_bed(MaterialTable materials, const SimulationConfig& config = {},
@@ -18,7 +20,7 @@ inline Simulation small_bed(MaterialTable materials, const SimulationConfig& con
   region.max_m.z = 0.004;
   for (const Vec3& x : insert_spheres(region, 20, 0.5e-3, 3))
     p.add(materials, 0, 0.5e-3, x, temperature_k, velocity_m_s);
-  return Simulation(std::move(materials), std::move(p), {floor_wall(1, 80.0)}, config);
+  return Simulation(std::move(materials), std::move(p), {floor_wall(1, kSmallBedFloorK)}, config);
 }
 
 }  // namespace cryodrill::test

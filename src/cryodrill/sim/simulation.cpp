@@ -336,25 +336,29 @@ void Simulation::set_tool(ToolBody tool) {
   start_tool_contacts();
 }
 
+namespace {
+
+// Throws std::invalid_argument unless `temperatures` (whose: "the tool's",
+// "thermal field 1's") is empty or has one entry per rod element.
+void check_element_count(const std::vector<double>& temperatures, std::size_t elements,
+                         const std::string& whose) {
+  if (!temperatures.empty() && temperatures.size() != elements)
+    throw std::invalid_argument(whose + " element_temperature_k has " +
+                                std::to_string(temperatures.size()) + " entries for " +
+                                std::to_string(elements) + " rod elements");
+}
+
+}  // namespace
+
 void Simulation::check_field_element_temperatures(const ToolBody& tool) const {
   check_element_temperatures(tool);
-  for (std::size_t f = 1; f < thermal_field_count(); ++f) {
-    const std::vector<double>& elements = state_.fields[f - 1].element_temperature_k;
-    if (!elements.empty() && elements.size() != tool.element_count())
-      throw std::invalid_argument("thermal field " + std::to_string(f) +
-                                  "'s element_temperature_k has " +
-                                  std::to_string(elements.size()) + " entries for " +
-                                  std::to_string(tool.element_count()) + " rod elements");
-  }
+  for (std::size_t f = 1; f < thermal_field_count(); ++f)
+    check_element_count(state_.fields[f - 1].element_temperature_k, tool.element_count(),
+                        "thermal field " + std::to_string(f) + "'s");
 }
 
 void Simulation::check_element_temperatures(const ToolBody& tool) {
-  if (!tool.element_temperature_k.empty() &&
-      tool.element_temperature_k.size() != tool.element_count())
-    throw std::invalid_argument("the tool's element_temperature_k has " +
-                                std::to_string(tool.element_temperature_k.size()) +
-                                " entries for " + std::to_string(tool.element_count()) +
-                                " rod elements");
+  check_element_count(tool.element_temperature_k, tool.element_count(), "the tool's");
 }
 
 void Simulation::set_tool_pose(const ToolPose& pose) {
