@@ -56,6 +56,7 @@ struct RunArguments {
   std::string output_dir = "run";
   int threads = 0;
   std::vector<std::string> overrides;
+  std::vector<std::string> fields;  // further cases on the same mechanical run
 };
 
 void run_command(const RunArguments& args) {
@@ -63,7 +64,23 @@ void run_command(const RunArguments& args) {
   set_threads(args.threads, loaded);
   // A sample to prepare is prepared once and cached.
   const Scenario scenario = with_prepared_sample(loaded, default_sample_cache(), &std::cerr);
-  print_report(run_scenario(scenario, run_options(args.output_dir)), args.output_dir);
+  if (args.fields.empty()) {
+    print_report(run_scenario(scenario, run_options(args.output_dir)), args.output_dir);
+    return;
+  }
+  // Several cases: OUTPUT/<each scenario file's stem>, the first one's
+  // holding the progress and the checkpoint.
+  const std::filesystem::path output = args.output_dir;
+  const auto case_dir = [&](const std::string& file) {
+    return output / std::filesystem::path(file.empty() ? "demo" : file).stem();
+  };
+  std::vector<RunCase> cases = {{scenario, case_dir(args.scenario)}};
+  for (const std::string& field : args.fields)
+    cases.push_back({with_prepared_sample(load_scenario_or_demo(field, args.overrides),
+                                          default_sample_cache(), &std::cerr),
+                     case_dir(field)});
+  const std::string lead_dir = cases[0].dir.string();
+  print_report(run_cases(cases, run_options(lead_dir)), lead_dir);
 }
 
 struct ResumeArguments {
@@ -105,7 +122,14 @@ void add_run_commands(CLI::App& app) {
   run->add_option("--threads", run_args->threads,
                   "OpenMP threads (default: scenario, then OpenMP's)")
       ->check(kThreadCount);
-  run->add_option("--set", run_args->overrides, "Override a scenario key: KEY=VALUE (repeatable)");
+  run->add_option("--set", run_args->overrides,
+                  "Override a scenario key: KEY=VALUE (repeatable; for every --field too)");
+  run->add_option("--field", run_args->fields,
+                  "A further case on the same mechanical run: a scenario that differs from the "
+                  "first only in what the heat reads (conductivities, heat capacities, "
+                  "temperatures, ice, the rod's heat model, the torque, outputs); repeatable. "
+                  "Each case writes OUTPUT/<its file's stem>; `cryodrill resume` the first")
+      ->check(CLI::ExistingFile);
   run->callback([run_args] { run_command(*run_args); });
 
   auto resume_args = std::make_shared<ResumeArguments>();

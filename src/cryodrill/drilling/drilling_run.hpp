@@ -24,6 +24,13 @@
 //   source + environment + walls = delta tool (rod) + delta soil (sum m c T)
 // with the soil-tool exchange cancelling (the rod books element_heat_w dt_heat,
 // the particles its negative; Simulation::tool_heat_j is their sum).
+//
+// Several cases on one mechanical run (docs/speed.md): a run may carry
+// further thermal fields (Simulation::add_thermal_field), each with a rod, a
+// heat source and tables of its own (DrillingHeat), taken from a run of its
+// own scenario built alongside (add_field). Each field's rod steps at its
+// field's heat updates, so every field gets the files its run alone would
+// write, bit for bit.
 #pragma once
 
 #include <array>
@@ -33,6 +40,8 @@
 #include <optional>
 #include <span>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cryodrill/io/csv_table.hpp"
 #include "cryodrill/math/time_scale.hpp"
@@ -74,93 +83,74 @@ struct DrillingState {
 double highest_particle_top(const ParticleStore& particles, double axis_x_m, double axis_y_m,
                             double reach_m);
 
-class DrillingRun {
+// One thermal field's drill string: its rod, the heat source, the sums of
+// the field's heat interval under way, its heat budget and its four CSV
+// tables. DrillingRun steps one per field; `settings` are the field's
+// scenario's (its rod's environment, its torque), whose drive is the run's.
+class DrillingHeat {
  public:
-  // Validates the settings, builds the rod (its initial profile for the start
-  // tip height), gives `tool` the pose at the run's start and the rod's
-  // temperatures and sets it into `simulation` (whose time is the run's time
-  // zero; it may be a restored sample). Writes the CSV headers and first rows
-  // into `output_dir` unless it is empty (then nothing is written). Throws
-  // std::invalid_argument when the tool's rod elements differ from the
-  // settings' (count or length), and whatever validate and set_tool throw.
-  DrillingRun(Simulation simulation, ToolBody tool, const DrillingSettings& settings,
-              std::filesystem::path output_dir = {});
+  // The rod at its initial profile for the start tip height; `simulation`'s
+  // field is `field`. The tool's element temperatures are set by DrillingRun.
+  DrillingHeat(const DrillingSettings& settings, std::size_t field);
+  // At the run's start, the tool set: the heat already counted, the interval
+  // under way, the first state and, unless `output_dir` is empty, the tables
+  // and their first rows.
+  void start(const Simulation& simulation, const std::filesystem::path& output_dir);
 
-  // One mechanical step (and the rod's step when a heat update ended it).
-  void step();
-  // Steps until the run time reaches end_time_s() and a heat update has
-  // brought rod and particles to the same time.
-  void run();
-  // Steps until run time >= t_s (the last step is not shortened).
-  void run_until(double t_s);
-  bool finished() const;
-  // True right after a heat update: rod and particles are at the same time.
+  // After each mechanical step at run time `run_time_s` (its end): the
+  // step's torque against the turning sense and axial force, and the rod's
+  // step when the field's heat update ended it.
+  void after_step(Simulation& simulation, double run_time_s, double dem_torque_nm,
+                  double axial_force_n);
+  // True right after the field's heat update: rod and particles are at the
+  // same time.
   bool at_heat_update() const { return steps_since_rod_ == 0; }
-  // At a heat update: writes its rows unless they are written already (the
-  // end of a run; run() does it itself).
-  void write_final_rows();
+  // At a heat update: writes its rows unless they are written already.
+  void write_final_rows(const Simulation& simulation, double run_time_s);
 
-  // Run time, s: the simulation's time since the run's start.
-  double time() const { return simulation_.time() - start_time_; }
-  // The physical time it stands for: time() x the time scale S. The CSV
-  // rows, their intervals and energy() are physical.
-  double physical_time() const { return TimeScale{settings_.time_scale}.physical_time_s(time()); }
-  // End of the feed, and of the run (feed end + keep_going_s), run time s.
-  double feed_end_s() const { return feed_end_; }
-  double end_time_s() const { return feed_end_ + settings_.keep_going_s; }
-  // The prescribed pose at run time t_s.
-  ToolPose pose_at(double t_s) const;
+  std::size_t field() const { return field_; }
   // The drilling torque prescribed at run time t_s (kConstant, kTimeSeries).
   double prescribed_torque_nm(double t_s) const;
-  double angular_velocity() const { return omega_; }
-
-  const Simulation& simulation() const { return simulation_; }
   const ToolRod& rod() const { return rod_; }
   const DrillingSettings& settings() const { return settings_; }
   const DrillingState& state() const { return state_; }
-  // The simulation, for restoring a checkpoint's snapshot into it.
-  Simulation& mutable_simulation() { return simulation_; }
-
-  // Resuming from a checkpoint. state_text(): the run's own evolving state
-  // beyond the simulation's (the rod, the sums of the heat interval under
-  // way, the output schedule, the rows of each table) as text.
-  // restore_state(): takes it back into a run built from the same scenario
-  // (after the simulation's snapshot is restored) and reopens the tables in
-  // `output_dir` keeping the rows they had (none when it is empty).
-  std::string state_text() const;
-  void restore_state(const std::string& text, const std::filesystem::path& output_dir);
-
-  // Buried flag per element, of the last heat update.
   std::span<const bool> buried() const { return {buried_.get(), rod_.element_count()}; }
   // The heat budget at the last heat update.
-  DrillingEnergy energy() const;
-  // Wall-clock seconds spent stepping the rod and writing the CSV rows.
+  DrillingEnergy energy(const Simulation& simulation) const;
   double rod_seconds() const { return rod_seconds_; }
   double output_seconds() const { return output_seconds_; }
 
+  // The evolving state (the rod, the interval's sums, the output schedule,
+  // the rows of each table) as JSON, and back, reopening the tables in
+  // `output_dir` keeping their rows (none when it is empty).
+  nlohmann::json state_json() const;
+  void restore_state(const nlohmann::json& j, const std::filesystem::path& output_dir);
+
  private:
-  void step_rod();
-  double soil_surface_height() const;
+  friend class DrillingRun;  // add_field gives a run's field 0 its index in the run it joins
+
+  void step_rod(Simulation& simulation, double run_time_s);
   double mean_prescribed_torque(double from_s, double to_s) const;
+  double physical_time(double run_time_s) const {
+    return TimeScale{settings_.time_scale}.physical_time_s(run_time_s);
+  }
   // Rows of drilling.csv, tool_thermal.csv, tool_elements.csv, energy.csv.
   using TableRows = std::array<std::size_t, 4>;
   // Creates the tables in `dir`, or with `keep`, reopens them keeping those rows.
   void open_tables(const std::filesystem::path& dir, const TableRows* keep);
   // Writes the rows that are due (all of them when `force`).
-  void write_rows(bool force);
+  void write_rows(const Simulation& simulation, double run_time_s, bool force);
 
   DrillingSettings settings_;
-  Simulation simulation_;
+  std::size_t field_ = 0;
+  bool ended_ = false;  // DrillingRun::end_field
   ToolRod rod_;
-  double start_time_ = 0.0;  // simulation time of the run's start
-  double omega_ = 0.0;       // rad/s about +z
-  double final_tip_ = 0.0;   // m, world z
-  double feed_end_ = 0.0;    // run time s
+  double omega_ = 0.0;  // rad/s about +z
   double initial_soil_heat_j_ = 0.0;
   double initial_wall_heat_j_ = 0.0;
   double initial_tool_heat_j_ = 0.0;
-  // Sums since the rod's last step, in step order (written by step()).
-  int steps_since_rod_ = 0;      // of the simulation's heat interval
+  // Sums since the rod's last step, in step order (written by after_step()).
+  int steps_since_rod_ = 0;      // of the field's heat interval
   int run_steps_since_rod_ = 0;  // of those, the run's (a restored sample's interval began before)
   double dem_torque_sum_ = 0.0;
   double axial_force_sum_ = 0.0;
@@ -175,6 +165,95 @@ class DrillingRun {
   double rows_written_time_ = -1.0;  // run time of the last rows
   double rod_seconds_ = 0.0;
   double output_seconds_ = 0.0;
+};
+
+class DrillingRun {
+ public:
+  // Validates the settings, builds the rod (its initial profile for the start
+  // tip height), gives `tool` the pose at the run's start and the rod's
+  // temperatures and sets it into `simulation` (whose time is the run's time
+  // zero; it may be a restored sample). Writes the CSV headers and first rows
+  // into `output_dir` unless it is empty (then nothing is written). Throws
+  // std::invalid_argument when the tool's rod elements differ from the
+  // settings' (count or length), and whatever validate and set_tool throw.
+  DrillingRun(Simulation simulation, ToolBody tool, const DrillingSettings& settings,
+              std::filesystem::path output_dir = {});
+
+  // Takes `other`, a run of another scenario that differs from this one's
+  // only in what the heat sees, at the same state, as thermal field
+  // thermal_field_count(): its particle temperatures and materials
+  // (Simulation::add_thermal_field), its rod and its tables. Returns the
+  // field's index. Throws std::invalid_argument when the drives differ
+  // (pose, feed, rotation, domain, time scale) or the simulations do.
+  std::size_t add_field(DrillingRun other);
+  std::size_t field_count() const { return heat_.size(); }
+  // Field f's case has ended (its run alone would stop here): its rod stops
+  // and its tables get no more rows. A run ends no field but 0 by itself.
+  void end_field(std::size_t f) { heat_.at(f).ended_ = true; }
+  const DrillingHeat& heat(std::size_t f) const { return heat_.at(f); }
+
+  // One mechanical step (and each field's rod step when its heat update ended it).
+  void step();
+  // Steps until the run time reaches end_time_s() and a heat update has
+  // brought field 0's rod and particles to the same time.
+  void run();
+  // Steps until run time >= t_s (the last step is not shortened).
+  void run_until(double t_s);
+  bool finished() const;
+  // Field 0's (DrillingHeat::at_heat_update).
+  bool at_heat_update() const { return heat_[0].at_heat_update(); }
+  // At a heat update of field f: writes its rows unless they are written
+  // already (the end of a run; run() does it itself).
+  void write_final_rows(std::size_t f = 0) { heat_.at(f).write_final_rows(simulation_, time()); }
+
+  // Run time, s: the simulation's time since the run's start.
+  double time() const { return simulation_.time() - start_time_; }
+  // The physical time it stands for: time() x the time scale S. The CSV
+  // rows, their intervals and energy() are physical.
+  double physical_time() const { return TimeScale{settings_.time_scale}.physical_time_s(time()); }
+  // End of the feed, and of the run (feed end + keep_going_s), run time s.
+  double feed_end_s() const { return feed_end_; }
+  double end_time_s() const { return feed_end_ + settings_.keep_going_s; }
+  // The prescribed pose at run time t_s.
+  ToolPose pose_at(double t_s) const;
+  // Field 0's prescribed torque at run time t_s.
+  double prescribed_torque_nm(double t_s) const { return heat_[0].prescribed_torque_nm(t_s); }
+  double angular_velocity() const { return omega_; }
+
+  const Simulation& simulation() const { return simulation_; }
+  // Field 0's rod, settings (the drive of every field) and state.
+  const ToolRod& rod() const { return heat_[0].rod(); }
+  const DrillingSettings& settings() const { return settings_; }
+  const DrillingState& state() const { return heat_[0].state(); }
+  // The simulation, for restoring a checkpoint's snapshot into it.
+  Simulation& mutable_simulation() { return simulation_; }
+
+  // Resuming from a checkpoint. state_text(): the run's own evolving state
+  // beyond the simulation's (each field's DrillingHeat) as text.
+  // restore_state(): takes it back into a run built from the same scenarios
+  // (after the simulation's snapshot is restored), field 0's tables reopened
+  // in `output_dir` and field f's in `field_dirs[f - 1]` keeping the rows
+  // they had (none where empty).
+  std::string state_text() const;
+  void restore_state(const std::string& text, const std::filesystem::path& output_dir,
+                     const std::vector<std::filesystem::path>& field_dirs = {});
+
+  // Field 0's buried flag per element, of the last heat update.
+  std::span<const bool> buried() const { return heat_[0].buried(); }
+  // Field 0's heat budget at the last heat update (heat(f).energy(simulation()) for field f).
+  DrillingEnergy energy() const { return heat_[0].energy(simulation_); }
+  // Wall-clock seconds spent stepping the rods and writing their CSV rows.
+  double rod_seconds() const;
+  double output_seconds() const;
+
+ private:
+  DrillingSettings settings_;
+  Simulation simulation_;
+  double start_time_ = 0.0;         // simulation time of the run's start
+  double omega_ = 0.0;              // rad/s about +z
+  double final_tip_ = 0.0;          // m, world z
+  double feed_end_ = 0.0;           // run time s
+  std::vector<DrillingHeat> heat_;  // per thermal field
 };
 
 }  // namespace cryodrill

@@ -43,12 +43,13 @@ std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBod
   return inside;
 }
 
-SoilState soil_state(const ParticleStore& particles, const std::vector<bool>& inside) {
+SoilState soil_state(const ParticleStore& particles, std::span<const double> temperature_k,
+                     const std::vector<bool>& inside) {
   SoilState state;
   double mass = 0.0;
   double mass_temperature = 0.0;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    const double t = particles.temperature[i];
+    const double t = temperature_k[i];
     state.soil_max_k = std::max(state.soil_max_k, t);
     if (!inside[i])
       continue;

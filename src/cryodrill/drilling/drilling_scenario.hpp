@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "cryodrill/drilling/drilling_run.hpp"
@@ -42,8 +43,11 @@ struct SoilState {
   double sample_max_k = -std::numeric_limits<double>::infinity();
   double soil_max_k = -std::numeric_limits<double>::infinity();
 };
-// `in_sample`: in_sample_region() of the same state (store order).
-SoilState soil_state(const ParticleStore& particles, const std::vector<bool>& in_sample);
+// `temperature_k`: the particles' (store order; a thermal field's,
+// Simulation::field_temperatures); `in_sample`: in_sample_region() of the
+// same state.
+SoilState soil_state(const ParticleStore& particles, std::span<const double> temperature_k,
+                     const std::vector<bool>& in_sample);
 
 // Per particle: whether it lies in the sampled region now (tool frame).
 std::vector<bool> in_sample_region(const ParticleStore& particles, const ToolBody& tool,

@@ -36,10 +36,11 @@ double number(const json& j) {
 
 }  // namespace
 
-DrillingRecord::DrillingRecord(const DrillingRun& run, const ToolSettings& tool,
+DrillingRecord::DrillingRecord(const DrillingRun& run, std::size_t field, const ToolSettings& tool,
                                const std::filesystem::path& dir, const json* saved)
-    : region_(sample_region(tool, *run.simulation().tool())),
-      tmp_peaks_(run.settings().measurement_elements.size()) {
+    : field_(field),
+      region_(sample_region(tool, *run.simulation().tool())),
+      tmp_peaks_(run.heat(field).settings().measurement_elements.size()) {
   if (saved == nullptr) {
     soil_csv_.emplace(dir / "soil.csv", soil_columns());
     return;
@@ -77,15 +78,17 @@ json DrillingRecord::state() const {
 }
 
 void DrillingRecord::heat_update(const DrillingRun& run) {
-  const std::vector<std::size_t>& tmps = run.settings().measurement_elements;
+  const DrillingHeat& heat = run.heat(field_);
+  const std::vector<std::size_t>& tmps = heat.settings().measurement_elements;
   for (std::size_t k = 0; k < tmps.size(); ++k)
-    tmp_peaks_[k].add(run.rod().temperatures_k()[tmps[k]], run.physical_time());
+    tmp_peaks_[k].add(heat.rod().temperatures_k()[tmps[k]], run.physical_time());
 }
 
 void DrillingRecord::row(const DrillingRun& run, const IceInventory& ice) {
   const Simulation& sim = run.simulation();
+  const DrillingState& state = run.heat(field_).state();
   const std::vector<bool> in_sample = in_sample_region(sim.particles(), *sim.tool(), region_);
-  last_ = soil_state(sim.particles(), in_sample);
+  last_ = soil_state(sim.particles(), sim.field_temperatures(field_), in_sample);
   const IceInventory::Totals sample_ice = ice.totals(sim.particles(), &in_sample);
   const IceInventory::Totals soil_ice = ice.totals(sim.particles());
   const double t = run.physical_time();
@@ -94,13 +97,13 @@ void DrillingRecord::row(const DrillingRun& run, const IceInventory& ice) {
     sample_max_peak_.add(last_.sample_max_k, t);
   }
   soil_max_peak_.add(last_.soil_max_k, t);
-  torque_sum_ += run.state().torque_nm;
+  torque_sum_ += state.torque_nm;
   ++rows_;
-  torque_max_ = std::max(torque_max_, run.state().torque_nm);
+  torque_max_ = std::max(torque_max_, state.torque_nm);
   const double sample_mean = last_.sample_particles > 0 ? celsius(last_.sample_mean_k) : NAN;
   const double sample_max = last_.sample_particles > 0 ? celsius(last_.sample_max_k) : NAN;
-  soil_csv_->add_row({t, 1e3 * run.state().depth_m, sample_mean, sample_max,
-                      celsius(last_.soil_max_k), static_cast<double>(sim.active_particles()),
+  soil_csv_->add_row({t, 1e3 * state.depth_m, sample_mean, sample_max, celsius(last_.soil_max_k),
+                      static_cast<double>(sim.active_particles()),
                       static_cast<double>(last_.sample_particles), sample_ice.lost_kg,
                       sample_ice.lost_pct, soil_ice.lost_kg, soil_ice.lost_pct});
 }
@@ -110,15 +113,16 @@ std::vector<bool> DrillingRecord::sample_mask(const DrillingRun& run) const {
 }
 
 json DrillingRecord::summary(const DrillingRun& run) const {
+  const DrillingHeat& heat = run.heat(field_);
   json j;
   j["time_s"] = run.physical_time();
-  j["depth_mm"] = 1e3 * run.state().depth_m;
+  j["depth_mm"] = 1e3 * heat.state().depth_m;
   j["feed_end_s"] = TimeScale{run.settings().time_scale}.physical_time_s(run.feed_end_s());
   json tmps = json::object();
-  const std::vector<std::size_t>& elements = run.settings().measurement_elements;
+  const std::vector<std::size_t>& elements = heat.settings().measurement_elements;
   for (std::size_t k = 0; k < elements.size(); ++k)
     tmps[fmt::format("tmp_e{}_c", elements[k] + 1)] = {
-        {"final_c", celsius(run.rod().temperatures_k()[elements[k]])},
+        {"final_c", celsius(heat.rod().temperatures_k()[elements[k]])},
         {"peak_c", celsius(tmp_peaks_[k].value)},
         {"peak_time_s", tmp_peaks_[k].time_s}};
   j["tmp"] = tmps;
@@ -140,7 +144,7 @@ json DrillingRecord::summary(const DrillingRun& run) const {
   j["soil_max_c"] = or_null(soil_max_peak_);
   j["torque_nm"] = {{"mean_of_rows", rows_ > 0 ? torque_sum_ / rows_ : 0.0},
                     {"max_of_rows", torque_max_}};
-  const DrillingEnergy e = run.energy();
+  const DrillingEnergy e = heat.energy(run.simulation());
   j["energy_j"] = {{"source", e.source_j},
                    {"soil_to_tool", e.soil_exchange_j},
                    {"environment_to_tool", e.environment_j},

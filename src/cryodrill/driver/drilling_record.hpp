@@ -37,10 +37,11 @@ struct Peak {
 
 class DrillingRecord {
  public:
-  // A fresh record starts soil.csv in `dir`; resuming, `saved` is what
-  // state() gave at the checkpoint and soil.csv is cut back to its rows.
-  DrillingRecord(const DrillingRun& run, const ToolSettings& tool, const std::filesystem::path& dir,
-                 const nlohmann::json* saved);
+  // The record of thermal field `field` of `run` (0: the particles' own). A
+  // fresh record starts soil.csv in `dir`; resuming, `saved` is what state()
+  // gave at the checkpoint and soil.csv is cut back to its rows.
+  DrillingRecord(const DrillingRun& run, std::size_t field, const ToolSettings& tool,
+                 const std::filesystem::path& dir, const nlohmann::json* saved);
 
   // For a checkpoint. Doubles round trip exactly through JSON, which has no
   // infinity: a peak not yet seen is stored as null.
@@ -59,6 +60,7 @@ class DrillingRecord {
   nlohmann::json summary(const DrillingRun& run) const;
 
  private:
+  std::size_t field_ = 0;
   SampleRegion region_;
   std::optional<CsvTable> soil_csv_;
   SoilState last_;

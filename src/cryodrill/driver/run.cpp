@@ -10,6 +10,7 @@
 #include <fstream>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <vector>
 
 #include "cryodrill/drilling/drilling_scenario.hpp"
@@ -47,16 +48,18 @@ double celsius(double kelvin) {
   return kelvin - kCelsiusToKelvin;
 }
 
-std::vector<double> timeseries_row(const Simulation& sim, double time_s) {
-  const Diagnostics d = sim.diagnostics();
+// A row of timeseries.csv of thermal field f.
+std::vector<double> timeseries_row(const Simulation& sim, std::size_t f, double time_s) {
+  const Diagnostics d = sim.diagnostics(f);
+  const HeatAccount& heat = sim.field_heat(f);
   return {time_s,
           d.kinetic_energy_j,
           celsius(d.mean_temperature_k),
           celsius(d.max_temperature_k),
           static_cast<double>(d.contacts),
           d.heat_content_j,
-          sim.wall_heat_j(),
-          static_cast<double>(sim.thermal_every())};
+          heat.wall_heat_j,
+          static_cast<double>(heat.thermal_every)};
 }
 
 // Above this inertial number at the tool a run warns that its flow is not
@@ -157,11 +160,97 @@ json ice_summary(const IceInventory& ice, const ParticleStore& particles,
 }
 
 // The settings a run's checkpoint belongs to: its resolved scenario (hashed_toml), less the
-// comment naming the file it came from (resuming reads the resolved copy).
-std::uint64_t run_settings_hash(const Scenario& scenario) {
+// comment naming the file it came from (resuming reads the resolved copy); with several
+// cases, each one's in turn.
+std::string unnamed_toml(const Scenario& scenario) {
   Scenario unnamed = scenario;
   unnamed.source.clear();
-  return settings_hash(hashed_toml(unnamed));
+  return hashed_toml(unnamed);
+}
+std::uint64_t run_settings_hash(const Scenario& scenario) {
+  return settings_hash(unnamed_toml(scenario));
+}
+std::uint64_t run_settings_hash(const std::vector<RunCase>& cases) {
+  if (cases.size() == 1)
+    return run_settings_hash(cases[0].scenario);
+  std::string all;
+  for (const RunCase& c : cases)
+    all += "[case]\n" + unnamed_toml(c.scenario);
+  return settings_hash(all);
+}
+
+// What the mechanics of a scenario read: its resolved TOML with every key
+// that only the heat, the ice or the outputs read set to its default. Cases
+// whose projections are equal move every particle alike, bit for bit, and
+// can share one mechanical run (docs/speed.md). The heat's rhythm is the
+// run's, so it stays: simulation.thermal_every, and output.timeseries_every_s,
+// which bounds the heat interval (scenario/build.cpp).
+std::string mechanical_toml(const Scenario& scenario) {
+  Scenario m = scenario;
+  m.source = "case";
+  const double rows_every_s = m.output.timeseries_every_s;
+  m.output = OutputSettings{};
+  m.output.timeseries_every_s = rows_every_s;
+  m.simulation.threads = 0;
+  for (MaterialSettings& material : m.materials) {
+    material.conductivity_w_mk = MaterialSettings{}.conductivity_w_mk;
+    material.conduction_shear_modulus_pa = MaterialSettings{}.conduction_shear_modulus_pa;
+    material.heat_capacity_j_kgk = MaterialSettings{}.heat_capacity_j_kgk;
+    material.heat_capacity_table_k.clear();
+  }
+  for (WallSettings& wall : m.walls)
+    wall.temperature_k.reset();
+  if (m.particles.generate)
+    m.particles.generate->temperature_k = GenerateSettings{}.temperature_k;
+  if (m.sample) {
+    const SampleSettings defaults;
+    m.sample->temperature_k = defaults.temperature_k;
+    m.sample->temperature_profile_k.clear();
+    m.sample->ice_wt_pct = defaults.ice_wt_pct;
+    m.sample->zone_ice_wt_pct.clear();
+    for (SampleZoneSettings& zone : m.sample->zones)
+      zone.ice_wt_pct = SampleZoneSettings{}.ice_wt_pct;
+  }
+  m.ice = IceSettings{};
+  if (m.tool) {
+    DrillingSettings& drive = m.tool->drive;
+    const DrillingSettings defaults;
+    drive.torque_source = defaults.torque_source;
+    drive.prescribed_torque_nm = defaults.prescribed_torque_nm;
+    drive.torque_series.clear();
+    m.tool->torque_csv.clear();
+    drive.measurement_elements = defaults.measurement_elements;
+    drive.surface_margin_m = defaults.surface_margin_m;
+    drive.output_interval_s = defaults.output_interval_s;
+    drive.element_interval_s = defaults.element_interval_s;
+    // The rod's heat model; its elements' count and length place the contacts.
+    ToolRodSettings rod;
+    rod.element_count = drive.rod.element_count;
+    rod.element_length_m = drive.rod.element_length_m;
+    drive.rod = rod;
+  }
+  return hashed_toml(m);
+}
+
+// Refuses (ScenarioError) a further case whose mechanics are not the first
+// one's, naming the first line of the projection that differs.
+void check_same_mechanics(const std::vector<RunCase>& cases) {
+  const std::string lead = mechanical_toml(cases[0].scenario);
+  for (std::size_t f = 1; f < cases.size(); ++f) {
+    const std::string other = mechanical_toml(cases[f].scenario);
+    if (other == lead)
+      continue;
+    std::istringstream a(lead), b(other);
+    std::string line_a, line_b;
+    while (std::getline(a, line_a) && std::getline(b, line_b) && line_a == line_b) {
+    }
+    throw ScenarioError(fmt::format(
+        "{}: cannot run as a thermal field of {}: the two differ in what the mechanics read, "
+        "first at `{}` against `{}` (a further field may change only the conductivities, heat "
+        "capacities, temperatures, ice, the rod's heat model, the torque and the outputs but "
+        "output.timeseries_every_s, which sets the heat's rhythm)",
+        cases[f].scenario.source.string(), cases[0].scenario.source.string(), line_b, line_a));
+  }
 }
 
 // The tool as the section plane y = axis_y (the section figure's) cuts it, in
@@ -181,70 +270,105 @@ std::vector<plot::Outline> tool_section(const ToolBody& tool) {
   return outlines;
 }
 
-// Everything the loop keeps besides the simulation, the drilling run and
-// its record, for a checkpoint.
-struct LoopState {
-  std::uint64_t rows = 0, snapshots = 0, progress = 0;  // Schedule counts
+// The loop's own state for a checkpoint: the run's (first_step, progress)
+// and, per case, its schedules' counts and its rows.
+struct CaseLoop {
+  std::uint64_t rows = 0, snapshots = 0;  // Schedule counts
   int snapshot_index = 0;
   double last_row_time = -1.0;
-  std::uint64_t first_step = 0;  // the simulation's step count at the run's start
   std::size_t timeseries_rows = 0;
 };
+struct LoopState {
+  std::uint64_t progress = 0;    // RunProgress lines done
+  std::uint64_t first_step = 0;  // the simulation's step count at the run's start
+};
 
-json loop_json(const LoopState& l) {
-  return {{"rows", l.rows},
-          {"snapshots", l.snapshots},
-          {"progress", l.progress},
-          {"snapshot_index", l.snapshot_index},
-          {"last_row_time", l.last_row_time},
-          {"first_step", l.first_step},
-          {"timeseries_rows", l.timeseries_rows}};
+json loop_json(const CaseLoop& c) {
+  return {{"rows", c.rows},
+          {"snapshots", c.snapshots},
+          {"snapshot_index", c.snapshot_index},
+          {"last_row_time", c.last_row_time},
+          {"timeseries_rows", c.timeseries_rows}};
 }
 
-LoopState loop_from_json(const json& j) {
-  LoopState l;
-  l.rows = j.at("rows");
-  l.snapshots = j.at("snapshots");
-  l.progress = j.at("progress");
-  l.snapshot_index = j.at("snapshot_index");
-  l.last_row_time = j.at("last_row_time");
-  l.first_step = j.at("first_step");
-  l.timeseries_rows = j.at("timeseries_rows");
-  return l;
+CaseLoop case_loop_from_json(const json& j) {
+  CaseLoop c;
+  c.rows = j.at("rows");
+  c.snapshots = j.at("snapshots");
+  c.snapshot_index = j.at("snapshot_index");
+  c.last_row_time = j.at("last_row_time");
+  c.timeseries_rows = j.at("timeseries_rows");
+  return c;
 }
 
 // Fresh runs only: what an earlier run left in the directory would say where
-// another run stood (cryodrill status) or resume it over the new files.
-void start_directory(const Scenario& scenario, const std::filesystem::path& dir) {
-  for (const char* stale : {"summary.json", "status.json", "checkpoint.ckpt"})
+// another run stood (cryodrill status) or resume it over the new files. The
+// progress lines go to the first case's directory.
+void start_directory(const Scenario& scenario, const std::filesystem::path& dir, bool progress) {
+  for (const char* stale : {"summary.json", "status.json", "checkpoint.ckpt", "progress.txt"})
     std::filesystem::remove(dir / stale);
-  std::ofstream(dir / "progress.txt", std::ios::trunc);
+  if (progress)
+    std::ofstream(dir / "progress.txt", std::ios::trunc);
   write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
 }
 
-// One session of a run into its directory: a fresh run, or one resumed from
-// its checkpoint. The constructor builds (and restores) everything; run()
-// steps to the end or to a clean stop and writes what is due on the way.
+// The particles as thermal field f has them: the store itself for field 0, a
+// copy with the field's temperatures (and materials' heat capacity, for
+// the CSV) otherwise.
+ParticleStore field_particles(const Simulation& sim, std::size_t f) {
+  ParticleStore p = sim.particles();
+  const std::span<const double> t = sim.field_temperatures(f);
+  p.temperature.assign(t.begin(), t.end());
+  return p;
+}
+
+// One case of a run as the loop writes it: its scenario, its run directory,
+// its thermal field, and its outputs (DrillingRecord, ice, timeseries.csv,
+// snapshots). A run has one case, or several that share the mechanics.
+struct CaseOutput {
+  const Scenario* scenario = nullptr;
+  std::filesystem::path dir;
+  std::size_t field = 0;
+  std::optional<DrillingRecord> record;
+  // The ice every particle carries, lost along the field's temperature at
+  // each of its heat updates.
+  ParticleLabels labels;
+  std::optional<IceInventory> ice;
+  int steps_since_heat = 0;  // of the field, for the ice
+  CaseLoop loop;
+  std::optional<CsvTable> timeseries;
+  std::optional<PvdSeries> series;
+  Schedule rows{0.0}, snapshots{0.0};
+  bool finished = false;
+};
+
+// One session of a run into its directories: a fresh run, or one resumed
+// from its checkpoint. The constructor builds (and restores) everything;
+// run() steps to the end or to a clean stop and writes what is due on the way.
 class RunSession {
  public:
-  RunSession(const Scenario& scenario, const RunOptions& options,
+  RunSession(const std::vector<RunCase>& cases, const RunOptions& options,
              const std::optional<SimulationSnapshot>& resumed, const std::string& resumed_state);
   RunReport run();
 
  private:
   // Setting up.
   void build(const std::optional<SimulationSnapshot>& resumed, const json& saved);
-  void open_outputs(const json& saved);
+  void open_outputs(CaseOutput& c, const json& saved);
   void judge_flow();
   std::string header_line() const;
 
   // The loop.
   Simulation& sim() { return drilling_ ? drilling_->mutable_simulation() : *bed_; }
   const Simulation& sim() const { return drilling_ ? drilling_->simulation() : *bed_; }
+  const Scenario& lead() const { return *cases_[0].scenario; }
   // Physical run time: 0 at the run's start, the simulation's time x S.
   double now() const { return scale_.physical_time_s(sim().time() - start_time_); }
-  // A drilling run ends at a heat update, where rod and soil agree.
-  bool done() const { return now() >= end_s_ && (!drilling_ || drilling_->at_heat_update()); }
+  // A drilling case ends at its field's heat update, where rod and soil agree.
+  bool case_done(const CaseOutput& c) const {
+    return now() >= end_s_ && (!drilling_ || drilling_->heat(c.field).at_heat_update());
+  }
+  bool any_finished() const;
   // A drilling run's checkpoint is taken at the last heat update before its
   // feed ends, and not after it when the run does not dwell: after it the tip
   // stops at the final depth, where a deeper run goes on down, so that
@@ -252,8 +376,8 @@ class RunSession {
   bool last_heat_update_of_feed() const;
   bool past_feed_end() const;
   void step();
-  void write_outputs_due();
-  void write_snapshot();
+  void write_outputs_due(CaseOutput& c);
+  void write_snapshot(CaseOutput& c);
   void save_checkpoint();
 
   // Progress and its ETA.
@@ -262,36 +386,30 @@ class RunSession {
   FloorPath floor_path() const;
 
   // The end.
-  RunReport report(double wall_s) const;
+  RunReport report(double wall_s, std::size_t field) const;
   RunReport stop(RunReport report);
-  RunReport finish(RunReport report);
-  json summary(const RunReport& report) const;
-  void draw_figures() const;
+  void finish_case(CaseOutput& c);
+  RunReport finish();
+  json summary(const CaseOutput& c, const RunReport& report) const;
+  void draw_figures(const CaseOutput& c) const;
 
-  const Scenario& scenario_;
   const RunOptions& options_;
-  const std::filesystem::path dir_;
+  const std::filesystem::path dir_;  // the first case's: progress, status, checkpoint
   const bool resumed_;
   const std::uint64_t settings_hash_;
+  std::vector<CaseOutput> cases_;
 
-  // A drilling run (it owns its simulation) or a bed on its own.
+  // A drilling run (it owns its simulation) or a bed on its own, with a
+  // thermal field per case.
   std::optional<DrillingRun> drilling_;
   std::optional<Simulation> bed_;
-  std::optional<DrillingRecord> record_;
-  // The ice every particle carries, lost along its temperature at each heat update.
-  ParticleLabels labels_;
-  std::optional<IceInventory> ice_;
 
-  TimeScale scale_;          // simulation.time_scale
-  double start_time_ = 0.0;  // the simulation's time at the run's start
-  double end_s_ = 0.0;       // physical time at which the run ends
-  int steps_since_heat_ = 0;
+  TimeScale scale_;                 // simulation.time_scale
+  double start_time_ = 0.0;         // the simulation's time at the run's start
+  double end_s_ = 0.0;              // physical time at which the run ends
   std::optional<FlowRegime> flow_;  // at the tool, for a drilling run
 
   LoopState loop_;
-  std::optional<CsvTable> timeseries_;
-  PvdSeries series_;
-  Schedule rows_, snapshots_;
   std::optional<RunProgress> progress_;
 
   // This session's clocks and counts.
@@ -302,80 +420,106 @@ class RunSession {
   double output_seconds_ = 0.0;  // rows, snapshots and checkpoints of this session
 };
 
-RunSession::RunSession(const Scenario& scenario, const RunOptions& options,
+RunSession::RunSession(const std::vector<RunCase>& cases, const RunOptions& options,
                        const std::optional<SimulationSnapshot>& resumed,
                        const std::string& resumed_state)
-    : scenario_(scenario),
-      options_(options),
-      dir_(options.output_dir),
+    : options_(options),
+      dir_(cases.at(0).dir),
       resumed_(resumed.has_value()),
-      settings_hash_(run_settings_hash(scenario)),
-      series_(options.output_dir / "particles.pvd"),
-      rows_(scenario.output.timeseries_every_s),
-      snapshots_(scenario.output.snapshot_every_s) {
-  // Resumed too: a snapshots/ removed while the run was stopped is made again.
-  std::filesystem::create_directories(dir_ / "snapshots");
-  if (!resumed_)
-    start_directory(scenario_, dir_);
+      settings_hash_(run_settings_hash(cases)) {
+  for (std::size_t f = 0; f < cases.size(); ++f) {
+    CaseOutput& c = cases_.emplace_back();
+    c.scenario = &cases[f].scenario;
+    c.dir = cases[f].dir;
+    c.field = f;
+    // Resumed too: a snapshots/ removed while the run was stopped is made again.
+    std::filesystem::create_directories(c.dir / "snapshots");
+    if (!resumed_)
+      start_directory(*c.scenario, c.dir, f == 0);
+  }
   const json saved = resumed_ ? json::parse(resumed_state) : json();
   build(resumed, saved);
-  open_outputs(saved);
+  if (resumed_)
+    loop_ = {saved.at("loop").at("progress"), saved.at("loop").at("first_step")};
+  else
+    loop_.first_step = sim().step_count();
+  for (CaseOutput& c : cases_)
+    open_outputs(c, !resumed_ ? json() : c.field == 0 ? saved : saved.at("fields").at(c.field - 1));
   judge_flow();
   session_first_step_ = sim().step_count();
   start_wall_ = omp_get_wtime();
   last_checkpoint_wall_ = start_wall_;
   const double line_interval = std::max(end_s_ / 20.0, scale_.physical_time_s(sim().time_step()));
   progress_.emplace(dir_, options_.progress, options_.progress_is_terminal,
-                    scenario_.output.progress_every_wall_s, line_interval, loop_.progress,
+                    lead().output.progress_every_wall_s, line_interval, loop_.progress,
                     start_wall_);
   progress_->write_line(header_line());
 }
 
-// The simulation (resumed: built the same way, then given the checkpoint's
-// state), the drilling record, the ice, and where the run ends.
+// The simulation with a thermal field per case (each case built as it would
+// be alone, then taken in as a field; resumed: then given the checkpoint's
+// state), the drilling records, the ice, and where the run ends.
 void RunSession::build(const std::optional<SimulationSnapshot>& resumed, const json& saved) {
-  if (scenario_.tool)
-    drilling_.emplace(build_drilling_run(scenario_, resumed_ ? std::filesystem::path() : dir_));
-  else
-    bed_.emplace(build_simulation(scenario_));
+  const auto tables = [&](const CaseOutput& c) {
+    return resumed_ ? std::filesystem::path() : c.dir;
+  };
+  if (lead().tool) {
+    drilling_.emplace(build_drilling_run(lead(), tables(cases_[0])));
+    for (std::size_t f = 1; f < cases_.size(); ++f)
+      drilling_->add_field(build_drilling_run(*cases_[f].scenario, tables(cases_[f])));
+  } else {
+    bed_.emplace(build_simulation(lead()));
+    for (std::size_t f = 1; f < cases_.size(); ++f)
+      bed_->add_thermal_field(build_simulation(*cases_[f].scenario));
+  }
   if (resumed_) {
     sim().restore(*resumed);
-    if (drilling_)
-      drilling_->restore_state(saved.at("drilling").get<std::string>(), dir_);
+    if (drilling_) {
+      std::vector<std::filesystem::path> field_dirs;
+      for (std::size_t f = 1; f < cases_.size(); ++f)
+        field_dirs.push_back(cases_[f].dir);
+      drilling_->restore_state(saved.at("drilling").get<std::string>(), dir_, field_dirs);
+    }
   }
-  if (drilling_)
-    record_.emplace(*drilling_, *scenario_.tool, dir_, resumed_ ? &saved.at("record") : nullptr);
+  for (CaseOutput& c : cases_) {
+    const json* case_saved = !resumed_      ? nullptr
+                             : c.field == 0 ? &saved
+                                            : &saved.at("fields").at(c.field - 1);
+    if (drilling_)
+      c.record.emplace(*drilling_, c.field, *c.scenario->tool, c.dir,
+                       case_saved ? &case_saved->at("record") : nullptr);
+    c.labels = particle_labels(*c.scenario, sim().particles().size());
+    c.ice.emplace(sim().particles(), c.labels.ice_wt_pct, c.scenario->ice.model);
+    if (case_saved)
+      c.ice->restore(case_saved->at("ice").get<std::vector<double>>());
+    c.steps_since_heat = sim().field_heat(c.field).steps_since_heat;
+  }
 
-  labels_ = particle_labels(scenario_, sim().particles().size());
-  ice_.emplace(sim().particles(), labels_.ice_wt_pct, scenario_.ice.model);
-  if (resumed_)
-    ice_->restore(saved.at("ice").get<std::vector<double>>());
-
-  scale_ = TimeScale{scenario_.simulation.time_scale};
+  scale_ = TimeScale{lead().simulation.time_scale};
   start_time_ = drilling_ ? sim().time() - drilling_->time() : 0.0;
-  end_s_ = scenario_.simulation.duration_s;
+  end_s_ = lead().simulation.duration_s;
   if (drilling_) {
     end_s_ = scale_.physical_time_s(drilling_->end_time_s());
-    if (scenario_.tool->stop_at_s > 0.0)
-      end_s_ = std::min(end_s_, scenario_.tool->stop_at_s);
+    if (lead().tool->stop_at_s > 0.0)
+      end_s_ = std::min(end_s_, lead().tool->stop_at_s);
   }
-  steps_since_heat_ = sim().steps_since_heat();
 }
 
-// timeseries.csv and particles.pvd, and the loop's counts (resumed: where
-// the checkpoint left them).
-void RunSession::open_outputs(const json& saved) {
+// A case's timeseries.csv and particles.pvd, and its schedules (resumed:
+// where the checkpoint left them; `saved` is its part of the checkpoint).
+void RunSession::open_outputs(CaseOutput& c, const json& saved) {
+  const OutputSettings& output = c.scenario->output;
+  c.series.emplace(c.dir / "particles.pvd");
   if (resumed_) {
-    loop_ = loop_from_json(saved.at("loop"));
-    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns(), loop_.timeseries_rows);
+    c.loop = case_loop_from_json(saved.at("loop"));
+    c.timeseries.emplace(c.dir / "timeseries.csv", timeseries_columns(), c.loop.timeseries_rows);
     for (const json& e : saved.at("pvd"))
-      series_.add(e.at(0), e.at(1), e.at(2));
+      c.series->add(e.at(0), e.at(1), e.at(2));
   } else {
-    loop_.first_step = sim().step_count();
-    timeseries_.emplace(dir_ / "timeseries.csv", timeseries_columns());
+    c.timeseries.emplace(c.dir / "timeseries.csv", timeseries_columns());
   }
-  rows_ = Schedule(scenario_.output.timeseries_every_s, loop_.rows);
-  snapshots_ = Schedule(scenario_.output.snapshot_every_s, loop_.snapshots);
+  c.rows = Schedule(output.timeseries_every_s, c.loop.rows);
+  c.snapshots = Schedule(output.snapshot_every_s, c.loop.snapshots);
 }
 
 // Is the flow at the tool quasi-static (time scaling holds only then)? A
@@ -383,7 +527,7 @@ void RunSession::open_outputs(const json& saved) {
 void RunSession::judge_flow() {
   if (!drilling_)
     return;
-  flow_ = flow_regime(*drilling_, norm(scenario_.simulation.gravity_m_s2));
+  flow_ = flow_regime(*drilling_, norm(lead().simulation.gravity_m_s2));
   if (options_.progress && flow_->inertial_number > kQuasiStaticInertialNumber)
     *options_.progress << fmt::format(
         "cryodrill: warning: the flow at the tool is not quasi-static (inertial number {:.2g} "
@@ -404,35 +548,51 @@ std::string RunSession::header_line() const {
           : "";
   const std::string scaled = scale_.s != 1.0 ? fmt::format(", time scale S = {}", scale_.s) : "";
   const std::string from = resumed_ ? fmt::format(", resumed at {:.6g} s", now()) : "";
+  const std::string fields =
+      cases_.size() > 1 ? fmt::format(", {} thermal fields", cases_.size()) : "";
   const int threads = omp_get_max_threads();
   return fmt::format(
-      "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}, {} thread{}",
+      "cryodrill: {} particles, dt {:.3g} s, {:.0f} steps to {:.4g} s{}{}{}{}, {} thread{}",
       sim().particles().size(), sim().time_step(),
       std::ceil(scale_.simulation_time_s(end_s_) / sim().time_step()), end_s_, drilled, scaled,
-      from, threads, threads == 1 ? "" : "s");
+      fields, from, threads, threads == 1 ? "" : "s");
+}
+
+bool RunSession::any_finished() const {
+  return std::any_of(cases_.begin(), cases_.end(), [](const CaseOutput& c) { return c.finished; });
 }
 
 RunReport RunSession::run() {
   for (;;) {
     const double output_start = omp_get_wtime();
-    write_outputs_due();
+    for (CaseOutput& c : cases_)
+      if (!c.finished)
+        write_outputs_due(c);
+    // A case ends at its own step: the step its run alone would end at.
+    for (CaseOutput& c : cases_)
+      if (!c.finished && case_done(c))
+        finish_case(c);
     const double wall = omp_get_wtime();
     output_seconds_ += wall - output_start;
     progress_->measure(wall, sim().step_count() - session_first_step_, moving_steps_);
-    const bool finished = done();
+    const bool finished =
+        std::all_of(cases_.begin(), cases_.end(), [](const CaseOutput& c) { return c.finished; });
     progress_->update(wall, now(), finished, [&] { return standing(wall, "running"); });
     if (finished)
-      return finish(report(omp_get_wtime() - start_wall_));
-    // A clean stop (SIGINT, SIGTERM) and the periodic checkpoint.
-    if (options_.should_stop && options_.should_stop()) {
-      save_checkpoint();
-      return stop(report(omp_get_wtime() - start_wall_));
-    }
-    const double every = scenario_.output.checkpoint_every_wall_s;
-    const bool due = every > 0.0 && omp_get_wtime() - last_checkpoint_wall_ >= every;
-    if (last_heat_update_of_feed() || (due && !past_feed_end())) {
-      save_checkpoint();
-      last_checkpoint_wall_ = omp_get_wtime();
+      return finish();
+    // A clean stop (SIGINT, SIGTERM) and the periodic checkpoint; not once a
+    // case has ended (its files are final), a few steps before the others.
+    if (!any_finished()) {
+      if (options_.should_stop && options_.should_stop()) {
+        save_checkpoint();
+        return stop(report(omp_get_wtime() - start_wall_, 0));
+      }
+      const double every = lead().output.checkpoint_every_wall_s;
+      const bool due = every > 0.0 && omp_get_wtime() - last_checkpoint_wall_ >= every;
+      if (last_heat_update_of_feed() || (due && !past_feed_end())) {
+        save_checkpoint();
+        last_checkpoint_wall_ = omp_get_wtime();
+      }
     }
     step();
     moving_steps_ += static_cast<double>(sim().active_particles());
@@ -449,81 +609,109 @@ bool RunSession::last_heat_update_of_feed() const {
 }
 
 bool RunSession::past_feed_end() const {
-  return drilling_ && scenario_.tool->drive.keep_going_s == 0.0 &&
+  return drilling_ && lead().tool->drive.keep_going_s == 0.0 &&
          drilling_->time() >= drilling_->feed_end_s();
 }
 
 void RunSession::step() {
-  if (drilling_) {
+  if (drilling_)
     drilling_->step();
-    if (drilling_->at_heat_update())
-      record_->heat_update(*drilling_);
-  } else {
+  else
     bed_->step();
-  }
-  ++steps_since_heat_;
-  if (sim().steps_since_heat() == 0) {  // over the interval just ended, in physical time
-    // The physical time since the last heat update.
-    ice_->update(sim().particles(), scale_.s * steps_since_heat_ * sim().time_step());
-    steps_since_heat_ = 0;
+  for (CaseOutput& c : cases_) {
+    if (c.finished)
+      continue;
+    if (drilling_ && drilling_->heat(c.field).at_heat_update())
+      c.record->heat_update(*drilling_);
+    ++c.steps_since_heat;
+    if (sim().field_heat(c.field).steps_since_heat == 0) {
+      // Over the interval just ended, in physical time.
+      c.ice->update(sim().particles(), sim().field_temperatures(c.field),
+                    scale_.s * c.steps_since_heat * sim().time_step());
+      c.steps_since_heat = 0;
+    }
   }
 }
 
 // A row of timeseries.csv (and soil.csv) and a snapshot, when due.
-void RunSession::write_outputs_due() {
-  if (rows_.due(now())) {
-    timeseries_->add_row(timeseries_row(sim(), now()));
-    if (record_)
-      record_->row(*drilling_, *ice_);
-    loop_.last_row_time = now();
-    rows_.advance();
+void RunSession::write_outputs_due(CaseOutput& c) {
+  if (c.rows.due(now())) {
+    c.timeseries->add_row(timeseries_row(sim(), c.field, now()));
+    if (c.record)
+      c.record->row(*drilling_, *c.ice);
+    c.loop.last_row_time = now();
+    c.rows.advance();
     check_state(sim(), now());
   }
-  if (snapshots_.due(now())) {
-    write_snapshot();
-    snapshots_.advance();
+  if (c.snapshots.due(now())) {
+    write_snapshot(c);
+    c.snapshots.advance();
   }
 }
 
-void RunSession::write_snapshot() {
-  const std::string particles = fmt::format("snapshots/particles_{:05d}.vtu", loop_.snapshot_index);
-  const ParticleStore& p = sim().particles();
+void RunSession::write_snapshot(CaseOutput& c) {
+  const std::string particles =
+      fmt::format("snapshots/particles_{:05d}.vtu", c.loop.snapshot_index);
+  const std::optional<ParticleStore> copy =
+      c.field == 0 ? std::nullopt : std::optional<ParticleStore>(field_particles(sim(), c.field));
+  const ParticleStore& p = copy ? *copy : sim().particles();
   VtuField zone{"zone", std::vector<double>(p.size())};
   VtuField ice_left{"ice_fraction_left", std::vector<double>(p.size())};
   VtuField active{"active", std::vector<double>(p.size())};
   for (std::size_t i = 0; i < p.size(); ++i) {
-    zone.values[i] = labels_.zone[p.id[i]];
-    ice_left.values[i] = ice_->fraction_left(p.id[i]);
+    zone.values[i] = c.labels.zone[p.id[i]];
+    ice_left.values[i] = c.ice->fraction_left(p.id[i]);
     active.values[i] = sim().is_active(i) ? 1.0 : 0.0;
   }
-  write_particles_vtu(dir_ / particles, p, {zone, ice_left, active});
-  series_.add(now(), particles, 0);
+  write_particles_vtu(c.dir / particles, p, {zone, ice_left, active});
+  c.series->add(now(), particles, 0);
   if (const ToolBody* tool = sim().tool()) {
-    const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", loop_.snapshot_index);
-    write_tool_vtu(dir_ / name, *tool);
-    series_.add(now(), name, 1);
+    const std::string name = fmt::format("snapshots/tool_{:05d}.vtu", c.loop.snapshot_index);
+    ToolBody field_tool = *tool;
+    const std::span<const double> t = sim().field_element_temperatures(c.field);
+    field_tool.element_temperature_k.assign(t.begin(), t.end());
+    write_tool_vtu(c.dir / name, field_tool);
+    c.series->add(now(), name, 1);
   }
-  ++loop_.snapshot_index;
+  ++c.loop.snapshot_index;
 }
 
-// A checkpoint of the state between two steps.
+// A checkpoint of the state between two steps: the simulation with every
+// field, the first case's loop at the top (as a run of one case has it) and
+// the further cases' in "fields".
 void RunSession::save_checkpoint() {
   check_state(sim(), now());
-  loop_.rows = rows_.count();
-  loop_.snapshots = snapshots_.count();
   loop_.progress = progress_->lines_done();
-  loop_.timeseries_rows = timeseries_->rows();
-  json state;
-  state["loop"] = loop_json(loop_);
-  json pvd = json::array();
-  for (const PvdSeries::Entry& e : series_.entries())
-    pvd.push_back({e.time_s, e.file, e.part});
-  state["pvd"] = pvd;
-  if (drilling_) {
+  const auto case_json = [&](CaseOutput& c) {
+    c.loop.rows = c.rows.count();
+    c.loop.snapshots = c.snapshots.count();
+    c.loop.timeseries_rows = c.timeseries->rows();
+    json state;
+    state["loop"] = loop_json(c.loop);
+    json pvd = json::array();
+    for (const PvdSeries::Entry& e : c.series->entries())
+      pvd.push_back({e.time_s, e.file, e.part});
+    state["pvd"] = pvd;
+    if (c.record)
+      state["record"] = c.record->state();
+    state["ice"] = c.ice->remaining_by_id();
+    return state;
+  };
+  // The run's own counts go with the first case's.
+  json state = case_json(cases_[0]);
+  state["loop"]["progress"] = loop_.progress;
+  state["loop"]["first_step"] = loop_.first_step;
+  if (drilling_)
     state["drilling"] = drilling_->state_text();
-    state["record"] = record_->state();
+  if (cases_.size() > 1) {
+    json fields = json::array();
+    for (std::size_t f = 1; f < cases_.size(); ++f) {
+      json field = case_json(cases_[f]);
+      field["dir"] = std::filesystem::relative(cases_[f].dir, dir_).generic_string();
+      fields.push_back(field);
+    }
+    state["fields"] = fields;
   }
-  state["ice"] = ice_->remaining_by_id();
   // Where the run stands, for cryodrill status (a resume does not read it).
   state["position"] = {
       {"time_s", now()},
@@ -546,7 +734,6 @@ ProgressRecord RunSession::standing(double wall_s, const char* state) const {
   r.eta_s = eta_s(wall_s);
   return r;
 }
-
 // The ETA (driver/run_eta.hpp): the recent cost per moving particle-step
 // and the steps left, with the floor of the dynamic domain over them. None
 // before the session has run kEtaAfterWallS and kEtaAfterFraction of the run.
@@ -588,14 +775,14 @@ FloorPath RunSession::floor_path() const {
   return path;
 }
 
-RunReport RunSession::report(double wall_s) const {
+RunReport RunSession::report(double wall_s, std::size_t field) const {
   RunReport r;
   r.steps = sim().step_count() - loop_.first_step;
   r.particles = sim().particles().size();
   r.wall_time_s = wall_s;
   r.particle_steps_per_s =
       wall_s > 0.0 ? (sim().step_count() - session_first_step_) * r.particles / wall_s : 0.0;
-  r.final_state = sim().diagnostics();
+  r.final_state = sim().diagnostics(field);
   r.end_time_s = now();
   return r;
 }
@@ -611,33 +798,44 @@ RunReport RunSession::stop(RunReport report) {
   return report;
 }
 
-// At the end: a last row and snapshot unless one was just written, the final
-// particles, summary.json and the figures.
-RunReport RunSession::finish(RunReport report) {
-  if (loop_.last_row_time != now()) {
-    timeseries_->add_row(timeseries_row(sim(), now()));
-    if (record_)
-      record_->row(*drilling_, *ice_);
+// At a case's end: a last row and snapshot unless one was just written, the
+// final particles, summary.json and the figures. Its field's rod stops.
+void RunSession::finish_case(CaseOutput& c) {
+  c.finished = true;
+  if (c.loop.last_row_time != now()) {
+    c.timeseries->add_row(timeseries_row(sim(), c.field, now()));
+    if (c.record)
+      c.record->row(*drilling_, *c.ice);
   }
-  if (drilling_)
-    drilling_->write_final_rows();
-  if (series_.entries().empty() || series_.entries().back().time_s != now())
-    write_snapshot();
-  write_particle_csv(dir_ / "particles_final.csv", sim().particles(), sim().materials());
-  write_file_atomically(dir_ / "summary.json", summary(report).dump(2) + "\n");
-
-  ProgressRecord r = standing(omp_get_wtime(), "finished");
-  r.line = fmt::format("cryodrill: finished at t = {:.6g} s, {} of wall time{}", now(),
-                       format_duration(report.wall_time_s), resumed_ ? " since the resume" : "");
-  r.eta_s = 0.0;
-  progress_->end(omp_get_wtime(), r, false);
-  draw_figures();
-  return report;
+  if (drilling_) {
+    drilling_->write_final_rows(c.field);
+    if (c.field > 0)
+      drilling_->end_field(c.field);
+  }
+  if (c.series->entries().empty() || c.series->entries().back().time_s != now())
+    write_snapshot(c);
+  write_particle_csv(c.dir / "particles_final.csv",
+                     c.field == 0 ? sim().particles() : field_particles(sim(), c.field),
+                     sim().field_materials(c.field));
+  write_file_atomically(c.dir / "summary.json",
+                        summary(c, report(omp_get_wtime() - start_wall_, c.field)).dump(2) + "\n");
+  draw_figures(c);
 }
 
-json RunSession::summary(const RunReport& report) const {
+// When every case has ended.
+RunReport RunSession::finish() {
+  const RunReport lead_report = report(omp_get_wtime() - start_wall_, 0);
+  ProgressRecord r = standing(omp_get_wtime(), "finished");
+  r.line =
+      fmt::format("cryodrill: finished at t = {:.6g} s, {} of wall time{}", now(),
+                  format_duration(lead_report.wall_time_s), resumed_ ? " since the resume" : "");
+  r.eta_s = 0.0;
+  progress_->end(omp_get_wtime(), r, false);
+  return lead_report;
+}
+json RunSession::summary(const CaseOutput& c, const RunReport& report) const {
   json summary;
-  summary["scenario"] = scenario_.source.string();
+  summary["scenario"] = c.scenario->source.string();
   summary["particles"] = report.particles;
   summary["steps"] = report.steps;
   summary["time_step_s"] = sim().time_step();
@@ -669,26 +867,26 @@ json RunSession::summary(const RunReport& report) const {
                       {"contacts", report.final_state.contacts}};
   std::vector<bool> sample;
   if (drilling_) {
-    summary["drilling"] = record_->summary(*drilling_);
-    sample = record_->sample_mask(*drilling_);
+    summary["drilling"] = c.record->summary(*drilling_);
+    sample = c.record->sample_mask(*drilling_);
   }
-  summary["ice"] = ice_summary(*ice_, sim().particles(), drilling_ ? &sample : nullptr,
-                               scenario_.ice.verdict_threshold_pct);
+  summary["ice"] = ice_summary(*c.ice, sim().particles(), drilling_ ? &sample : nullptr,
+                               c.scenario->ice.verdict_threshold_pct);
   return summary;
 }
 
 // The figures (docs/figures.md); a figure that fails does not fail the run.
 // The section shows the tool as the plane through its axis cuts it (pipe,
 // flights, bit) and the sample region dashed.
-void RunSession::draw_figures() const {
+void RunSession::draw_figures(const CaseOutput& c) const {
   plot::RunFigureOptions figures;
   if (const ToolBody* tool = sim().tool()) {
     const ToolPose& pose = tool->pose;
     figures.axis_x_m = pose.axis_x_m;
     figures.axis_y_m = pose.axis_y_m;
     figures.tool_outlines_m = tool_section(*tool);
-    if (record_) {
-      const SampleRegion& region = record_->region();
+    if (c.record) {
+      const SampleRegion& region = c.record->region();
       const double x = pose.axis_x_m, z = pose.tip_height_m;
       figures.region_outlines_m.push_back({{x - region.radius_m, z + region.z_min_m},
                                            {x + region.radius_m, z + region.z_min_m},
@@ -696,7 +894,7 @@ void RunSession::draw_figures() const {
                                            {x - region.radius_m, z + region.z_max_m}});
     }
   }
-  const std::string drawn = plot::describe_run_figures(plot::render_run_figures(dir_, figures));
+  const std::string drawn = plot::describe_run_figures(plot::render_run_figures(c.dir, figures));
   if (options_.progress)
     *options_.progress << drawn;
 }
@@ -704,7 +902,21 @@ void RunSession::draw_figures() const {
 }  // namespace
 
 RunReport run_scenario(const Scenario& scenario, const RunOptions& options) {
-  return RunSession(scenario, options, std::nullopt, {}).run();
+  return RunSession({{scenario, options.output_dir}}, options, std::nullopt, {}).run();
+}
+
+RunReport run_cases(const std::vector<RunCase>& cases, const RunOptions& options) {
+  if (cases.empty())
+    throw std::invalid_argument("run_cases: no case");
+  for (std::size_t f = 1; f < cases.size(); ++f)
+    for (std::size_t g = 0; g < f; ++g)
+      if (std::filesystem::weakly_canonical(cases[f].dir) ==
+          std::filesystem::weakly_canonical(cases[g].dir))
+        throw ScenarioError(fmt::format("{} and {} would write the same run directory {}",
+                                        cases[g].scenario.source.string(),
+                                        cases[f].scenario.source.string(), cases[f].dir.string()));
+  check_same_mechanics(cases);
+  return RunSession(cases, options, std::nullopt, {}).run();
 }
 
 namespace {
@@ -726,17 +938,37 @@ RunCheckpoint read_run_checkpoint(const std::filesystem::path& dir) {
   RunCheckpoint c;
   c.scenario = load_scenario_file(dir / "scenario.resolved.toml");
   CheckpointHeader header;
-  c.snapshot = read_run_state(dir, run_settings_hash(c.scenario), &header);
+  c.snapshot = read_run_state(dir, 0, &header);
   c.driver_state = std::move(header.driver_state);
   const json saved = json::parse(c.driver_state);
   if (saved.contains("drilling"))
     c.drilling_state = saved.at("drilling").get<std::string>();
+  // The further cases' scenarios, in the directories the checkpoint names.
+  std::vector<RunCase> cases = {{c.scenario, dir}};
+  if (saved.contains("fields"))
+    for (const json& field : saved.at("fields")) {
+      const std::filesystem::path field_dir = dir / field.at("dir").get<std::string>();
+      cases.push_back({load_scenario_file(field_dir / "scenario.resolved.toml"), field_dir});
+    }
+  const std::uint64_t expected = run_settings_hash(cases);
+  if (header.settings_hash != expected)
+    throw CheckpointError(fmt::format(
+        "{}: written for other settings (hash {:016x}) than the scenario.resolved.toml of {} "
+        "(hash {:016x})",
+        (dir / "checkpoint.ckpt").string(), header.settings_hash,
+        cases.size() == 1 ? std::string("its run directory")
+                          : fmt::format("its {} cases' directories", cases.size()),
+        expected));
+  c.fields.assign(cases.begin() + 1, cases.end());
   return c;
 }
 
 RunReport resume_run(const RunOptions& options) {
   RunCheckpoint c = read_run_checkpoint(options.output_dir);
-  return RunSession(c.scenario, options, std::move(c.snapshot), c.driver_state).run();
+  std::vector<RunCase> cases = {{std::move(c.scenario), options.output_dir}};
+  for (RunCase& field : c.fields)
+    cases.push_back(std::move(field));
+  return RunSession(cases, options, std::move(c.snapshot), c.driver_state).run();
 }
 
 RunReport deepen_run(const RunOptions& options, double depth_mm) {
@@ -768,6 +1000,8 @@ RunReport deepen_run(const RunOptions& options, double depth_mm) {
   // ones when an earlier deepening stopped between its two writes below.
   CheckpointHeader header;
   SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
+  if (json::parse(header.driver_state).contains("fields"))
+    refuse("it carries further thermal fields (several cases), which deepening does not take");
   const std::uint64_t deep_hash = run_settings_hash(deep);
   if (header.settings_hash != deep_hash) {
     if (header.settings_hash != run_settings_hash(shallow))
@@ -778,7 +1012,7 @@ RunReport deepen_run(const RunOptions& options, double depth_mm) {
   }
   write_file_atomically(resolved, resolved_toml(deep));
   std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
-  return RunSession(deep, options, std::move(snapshot), header.driver_state).run();
+  return RunSession({{deep, dir}}, options, std::move(snapshot), header.driver_state).run();
 }
 
 }  // namespace cryodrill

@@ -63,10 +63,26 @@ struct RunReport {
 
 RunReport run_scenario(const Scenario& scenario, const RunOptions& options);
 
+// Several cases on one mechanical run (docs/speed.md): a scenario and the run
+// directory it writes. The first case's directory also holds the progress
+// lines, status.json and the one checkpoint of them all.
+struct RunCase {
+  Scenario scenario;
+  std::filesystem::path dir;
+};
+// Runs the cases together: the mechanics once, each case's heat as a thermal
+// field of its own, each directory what run_scenario would write for its
+// case alone, bit for bit (summary.json's wall times apart). The further
+// cases may differ from the first only in what the heat, the ice and the
+// outputs read (conductivities, heat capacities, temperatures, ice, the
+// rod's heat model, the torque, the outputs): otherwise ScenarioError names
+// the first key that differs. options.output_dir is not read.
+RunReport run_cases(const std::vector<RunCase>& cases, const RunOptions& options);
+
 // Continues the run in options.output_dir from its checkpoint.ckpt, with its
-// scenario.resolved.toml: the same result, bit for bit, as a run that was
-// never stopped. Throws CheckpointError for a missing, damaged or foreign
-// checkpoint.
+// scenario.resolved.toml (and, for several cases, every case in its
+// directory): the same result, bit for bit, as a run that was never stopped.
+// Throws CheckpointError for a missing, damaged or foreign checkpoint.
 RunReport resume_run(const RunOptions& options);
 
 // Drills a finished (or stopped) drilling run on to `depth_mm` below the
@@ -82,9 +98,11 @@ RunReport deepen_run(const RunOptions& options, double depth_mm);
 // The last checkpoint of a run directory (checkpoint.ckpt, checked against
 // scenario.resolved.toml as resume_run checks it): the scenario, the
 // simulation's state, the run loop's own state (JSON text) and, for a
-// drilling run, the DrillingRun's state within it (empty otherwise).
+// drilling run, the DrillingRun's state within it (empty otherwise); for a
+// run of several cases, the further ones (scenario and directory).
 struct RunCheckpoint {
   Scenario scenario;
+  std::vector<RunCase> fields;
   SimulationSnapshot snapshot;
   std::string driver_state;
   std::string drilling_state;

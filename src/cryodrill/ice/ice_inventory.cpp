@@ -31,14 +31,15 @@ IceInventory::IceInventory(const ParticleStore& particles, std::vector<double> i
   remaining_kg_ = initial_kg_;
 }
 
-void IceInventory::update(const ParticleStore& particles, double dt_s) {
+void IceInventory::update(const ParticleStore& particles, std::span<const double> temperature_k,
+                          double dt_s) {
   for (std::size_t i = 0; i < particles.size(); ++i) {
     double& ice = remaining_kg_[particles.id[i]];
     if (ice <= 0.0)
       continue;
     const double r = particles.radius[i];
     const double volume = 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    ice = sublimate(ice, volume, particles.temperature[i], dt_s, settings_);
+    ice = sublimate(ice, volume, temperature_k[i], dt_s, settings_);
   }
 }
 

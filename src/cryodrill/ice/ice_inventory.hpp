@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "cryodrill/ice/sublimation.hpp"
@@ -26,8 +27,10 @@ class IceInventory {
   IceInventory(const ParticleStore& particles, std::vector<double> ice_wt_pct_by_id,
                const SublimationSettings& settings);
 
-  // Every particle loses ice at its current temperature over `dt_s` (physical).
-  void update(const ParticleStore& particles, double dt_s);
+  // Every particle loses ice at its current temperature, `temperature_k`
+  // (store order: the particles' own or a thermal field's,
+  // Simulation::field_temperatures), over `dt_s` (physical).
+  void update(const ParticleStore& particles, std::span<const double> temperature_k, double dt_s);
 
   double initial_kg(std::uint32_t id) const { return initial_kg_[id]; }
   double remaining_kg(std::uint32_t id) const { return remaining_kg_[id]; }

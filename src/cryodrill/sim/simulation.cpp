@@ -163,8 +163,10 @@ std::size_t Simulation::asleep_particles() const {
   return count;
 }
 
-Diagnostics Simulation::diagnostics() const {
+Diagnostics Simulation::diagnostics(std::size_t f) const {
   const ParticleStore& p = state_.particles;
+  const std::span<const double> temperature = field_temperatures(f);
+  const MaterialTable& materials = field_materials(f);
   Diagnostics d;
   d.time_s = time();
   d.max_temperature_k = -std::numeric_limits<double>::max();
@@ -172,11 +174,10 @@ Diagnostics Simulation::diagnostics() const {
     const double inertia = 1.0 / p.inv_inertia[i];
     d.kinetic_energy_j +=
         0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * inertia * norm2(p.angular_velocity[i]);
-    d.mean_temperature_k += p.temperature[i];
-    d.max_temperature_k = std::max(d.max_temperature_k, p.temperature[i]);
-    d.heat_content_j += p.mass[i] *
-                        model_.materials[p.material[i]].heat_capacity.at(p.temperature[i]) *
-                        p.temperature[i];
+    d.mean_temperature_k += temperature[i];
+    d.max_temperature_k = std::max(d.max_temperature_k, temperature[i]);
+    d.heat_content_j +=
+        p.mass[i] * materials[p.material[i]].heat_capacity.at(temperature[i]) * temperature[i];
   }
   d.mean_temperature_k /= static_cast<double>(p.size());
   for (double a : state_.neighbors.contact_radius)
@@ -414,6 +415,63 @@ std::size_t Simulation::add_thermal_field(MaterialTable materials,
   // Its first interval, as the constructor finds field 0's.
   const std::size_t f = state_.fields.size();
   update_field_heat(model_, tool(), state_, scratch_, f, 0.0);
+  return f;
+}
+
+std::span<const double> Simulation::field_temperatures(std::size_t f) const {
+  return f == 0 ? std::span<const double>(state_.particles.temperature)
+                : std::span<const double>(thermal_field(f).temperature_k);
+}
+
+const MaterialTable& Simulation::field_materials(std::size_t f) const {
+  return f == 0 ? model_.materials : model_.field_materials.at(f - 1);
+}
+
+const HeatAccount& Simulation::field_heat(std::size_t f) const {
+  return f == 0 ? state_.heat : thermal_field(f).heat;
+}
+
+std::span<const double> Simulation::field_element_temperatures(std::size_t f) const {
+  if (f > 0)
+    return thermal_field(f).element_temperature_k;
+  if (!tool_)
+    return {};
+  return tool_->element_temperature_k;
+}
+
+std::span<double> Simulation::mutable_field_element_temperatures(std::size_t f) {
+  if (f > 0)
+    return mutable_thermal_field(f).element_temperature_k;
+  if (!tool_)
+    return {};
+  return tool_->element_temperature_k;
+}
+
+std::span<const double> Simulation::field_element_heat_w(std::size_t f) const {
+  if (f > 0)
+    return thermal_field(f).element_heat_w;
+  if (!tool_)
+    return {};
+  return tool_->element_heat_w;
+}
+
+std::size_t Simulation::add_thermal_field(const Simulation& other) {
+  const ParticleStore& a = state_.particles;
+  const ParticleStore& b = other.state_.particles;
+  const bool same_state = a.size() == b.size() && a.id == b.id && a.position == b.position &&
+                          a.velocity == b.velocity && a.angular_velocity == b.angular_velocity &&
+                          time() == other.time() && tool_.has_value() == other.tool_.has_value();
+  if (!same_state)
+    throw std::invalid_argument(
+        "a thermal field's simulation must be at this one's mechanical state (particles, time, "
+        "tool)");
+  const std::size_t f = add_thermal_field(other.model_.materials, b.temperature);
+  ThermalField& field = state_.fields[f - 1];
+  field.heat = other.state_.heat;
+  if (other.tool_) {
+    field.element_temperature_k = other.tool_->element_temperature_k;
+    field.element_heat_w = other.tool_->element_heat_w;
+  }
   return f;
 }
 

@@ -33,6 +33,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "cryodrill/contact/wall.hpp"
@@ -170,10 +171,27 @@ class Simulation {
   // field 0. Throws std::invalid_argument for other mechanical constants or
   // a temperature count that is not the particle count.
   std::size_t add_thermal_field(MaterialTable materials, std::vector<double> temperature_k);
+  // The same with `other`'s field 0 (its materials, particle temperatures,
+  // heat account, and its tool's element temperatures and heat): another
+  // simulation at this one's mechanical state (particles, tool or none) that
+  // differs in what the heat sees. Throws std::invalid_argument when the
+  // states differ.
+  std::size_t add_thermal_field(const Simulation& other);
   std::size_t thermal_field_count() const { return 1 + state_.fields.size(); }
   // Field f >= 1 (field 0 is particles().temperature and the accounts above).
   const ThermalField& thermal_field(std::size_t f) const { return state_.fields.at(f - 1); }
   ThermalField& mutable_thermal_field(std::size_t f) { return state_.fields.at(f - 1); }
+  // Any field f, 0 included, as its driver and its outputs read it: the
+  // particles' temperatures (store order), the materials it conducts with,
+  // its heat account, its rod elements' temperatures (as set; the ToolBody's
+  // for field 0) and their heat of the last heat update. Throws
+  // std::out_of_range for f >= thermal_field_count().
+  std::span<const double> field_temperatures(std::size_t f) const;
+  const MaterialTable& field_materials(std::size_t f) const;
+  const HeatAccount& field_heat(std::size_t f) const;
+  std::span<const double> field_element_temperatures(std::size_t f) const;
+  std::span<double> mutable_field_element_temperatures(std::size_t f);
+  std::span<const double> field_element_heat_w(std::size_t f) const;
 
   SimulationSnapshot snapshot() const;
   // Replaces the whole evolving state. Throws std::invalid_argument when the
@@ -185,7 +203,9 @@ class Simulation {
   // temperatures stay as set.
   void restore(SimulationSnapshot snapshot);
 
-  Diagnostics diagnostics() const;
+  // Field 0's temperatures; diagnostics(f) those of thermal field f (the
+  // kinetic energy and the contacts are every field's).
+  Diagnostics diagnostics(std::size_t f = 0) const;
   // Total heat conducted from walls into particles since the start, J.
   double wall_heat_j() const { return state_.heat.wall_heat_j; }
   // FNV-1a hash of every particle's position, velocity, angular velocity and
