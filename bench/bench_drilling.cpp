@@ -17,7 +17,10 @@
 // serves the runs with and without the change. `--run-dir DIR` times the
 // steps from the last checkpoint of a `cryodrill run -o DIR` (its
 // scenario.resolved.toml and checkpoint.ckpt) instead: any depth a run has
-// reached, with no warm-up.
+// reached, with no warm-up. `--field FILE` (repeatable) adds a further case
+// on the same mechanics to the timed steps as a thermal field (docs/speed.md,
+// "Several cases from one mechanical run"), starting from the same warm
+// state: the cost of each further field.
 //
 // Particle-steps per second count every particle, moving or not; `moving`
 // gives the share the integrators moved at the end. Every result line is
@@ -56,7 +59,8 @@ namespace {
 struct Options {
   std::filesystem::path scenario;  // empty: the built-in demo
   std::vector<std::string> overrides;
-  std::vector<std::string> timed_overrides;  // for the timed steps only
+  std::vector<std::string> timed_overrides;   // for the timed steps only
+  std::vector<std::filesystem::path> fields;  // further cases, as thermal fields
   double warm_fraction = 0.5;
   std::filesystem::path state;    // empty: warm up every time
   std::filesystem::path run_dir;  // a run's output: its checkpoint is the warm state
@@ -68,7 +72,7 @@ void print_usage() {
   fmt::print(
       "usage: bench_drilling [--scenario FILE] [--set KEY=VALUE]... [--warm-fraction F]\n"
       "                      [--state FILE] [--steps N] [--threads-list 1,2,...]\n"
-      "                      [--timed-set KEY=VALUE]... [--run-dir DIR]\n");
+      "                      [--timed-set KEY=VALUE]... [--run-dir DIR] [--field FILE]...\n");
 }
 
 // Returns no options when --help was asked for; throws on a bad option.
@@ -88,6 +92,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
           options.state = value;
         else if (key == "--run-dir")
           options.run_dir = value;
+        else if (key == "--field")
+          options.fields.push_back(value);
         else if (key == "--steps")
           options.steps = bench::parse_int(key, value, 1);
         else if (key == "--threads-list")
@@ -167,12 +173,20 @@ void print_slab_work(const Simulation& sim) {
   }
 }
 
-TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Options& options,
-                    int threads) {
-  omp_set_num_threads(threads);
+// A run of `scenario` at the warm state.
+DrillingRun warm_run(const Scenario& scenario, const WarmState& warm) {
   DrillingRun run = build_drilling_run(scenario);
   run.mutable_simulation().restore(warm.simulation);
   run.restore_state(warm.run, {});
+  return run;
+}
+
+TimedRun time_steps(const Scenario& scenario, const std::vector<Scenario>& fields,
+                    const WarmState& warm, const Options& options, int threads) {
+  omp_set_num_threads(threads);
+  DrillingRun run = warm_run(scenario, warm);
+  for (const Scenario& field : fields)
+    run.add_field(warm_run(field, warm));
   const Simulation& sim = run.simulation();
 
   const auto stages_before = sim.stage_seconds();
@@ -188,11 +202,12 @@ TimedRun time_steps(const Scenario& scenario, const WarmState& warm, const Optio
   fmt::print(
       "run threads={} steps={} wall_s={:.3f} particle_steps_per_s={:.4e} ms_per_step={:.3f} "
       "particles={} moving={:.3f} depth_m={:.5f} pairs={} evaluated_pairs={} rebuilds={} "
-      "thermal_every={}\n",
+      "thermal_every={} thermal_fields={}\n",
       threads, options.steps, wall_s, timed.particle_steps_per_s, 1e3 * wall_s / options.steps,
       sim.particles().size(), static_cast<double>(sim.active_particles()) / n, run.state().depth_m,
       sim.neighbors().pair_count(), sim.evaluated_pairs(),
-      sim.neighbors().build_count() - builds_before, sim.thermal_every());
+      sim.neighbors().build_count() - builds_before, sim.thermal_every(),
+      sim.thermal_field_count());
   // The rod's step is outside the engine's stages: tool_rod is a part of other.
   std::string stages = bench::stage_line(threads, stages_before, sim.stage_seconds(), wall_s);
   const double rod_s = run.rod_seconds() - rod_before;
@@ -230,6 +245,12 @@ int run(const Options& options) {
                          options.timed_overrides.end());
   const Scenario timed_scenario =
       options.timed_overrides.empty() ? scenario : load(timed_overrides);
+  std::vector<Scenario> fields;
+  for (const std::filesystem::path& field : options.fields) {
+    fmt::print("config field {}\n", field.string());
+    const Scenario loaded = load_scenario_file(field, timed_overrides);
+    fields.push_back(with_prepared_sample(loaded, default_sample_cache(), &std::cout));
+  }
 
   // The warm-up with every thread: drill to the requested share of the feed,
   // then on to a heat update (where a checkpoint would be taken). A state
@@ -240,6 +261,10 @@ int run(const Options& options) {
   WarmState warm;
   if (!options.run_dir.empty()) {
     RunCheckpoint checkpoint = read_run_checkpoint(options.run_dir);
+    if (!checkpoint.fields.empty())
+      throw std::invalid_argument(fmt::format(
+          "{} is a run of {} cases: --run-dir takes a run of one (add cases with --field)",
+          options.run_dir.string(), 1 + checkpoint.fields.size()));
     warm = {std::move(checkpoint.snapshot), std::move(checkpoint.drilling_state)};
     fmt::print("warm state={} step={}\n", (options.run_dir / "checkpoint.ckpt").string(),
                warm.simulation.counters.step_count);
@@ -271,7 +296,7 @@ int run(const Options& options) {
 
   std::vector<TimedRun> runs;
   for (int threads : options.threads_list)
-    runs.push_back(time_steps(timed_scenario, warm, options, threads));
+    runs.push_back(time_steps(timed_scenario, fields, warm, options, threads));
   omp_set_num_threads(max_threads);
 
   bool equal = true;
