@@ -126,6 +126,38 @@ TEST(RunCases, StoppedAndResumedEachCaseWritesTheFilesOfItsRunAlone) {
   expect_same_files(base / "together" / "second", base / "alone_second");
 }
 
+// A bed without a tool, its floor at -100 C: the soil at two conductivities.
+TEST(RunCases, BedsOfTwoConductivitiesWriteTheFilesOfTheirRunsAlone) {
+  const fs::path base = test::scratch_dir("run_cases_beds");
+  fs::create_directories(base);
+  test::write_lattice_bed(base / "bed.csv");
+  const std::string drilling = test::kDrillingScenario;
+  const std::string bed =
+      "[simulation]\nduration_s = 0.02\n" + drilling.substr(0, drilling.find("[tool]"));
+  test::write_text(base / "bed.toml", bed);
+  const auto load = [&](const std::vector<std::string>& overrides) {
+    std::vector<std::string> all = {"wall.0.temperature_c=-100.0"};
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    return load_scenario_file(base / "bed.toml", all);
+  };
+  const std::vector<std::string> second = {"material.0.conductivity_w_mk=6.0"};
+  omp_set_num_threads(1);
+  ASSERT_FALSE(run_scenario(load({}), into(base / "alone_first")).stopped);
+  ASSERT_FALSE(run_scenario(load(second), into(base / "alone_second")).stopped);
+  omp_set_num_threads(2);
+  ASSERT_FALSE(
+      run_cases({{load({}), base / "first"}, {load(second), base / "second"}}, into(base)).stopped);
+  for (const char* c : {"first", "second"})
+    for (const char* file : {"particles_final.csv", "timeseries.csv", "particles.pvd",
+                             "snapshots/particles_00000.vtu"})
+      EXPECT_EQ(first_difference(test::read_text(base / c / file),
+                                 test::read_text(base / (std::string("alone_") + c) / file)),
+                "")
+          << c << "/" << file;
+  EXPECT_NE(test::read_text(base / "alone_first" / "timeseries.csv"),
+            test::read_text(base / "alone_second" / "timeseries.csv"));
+}
+
 TEST(RunCases, ACaseWithOtherMechanicsIsRefusedNamingTheKey) {
   const fs::path base = test::scratch_dir("run_cases_refused");
   const std::vector<RunCase> cases = {

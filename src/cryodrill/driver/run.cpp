@@ -312,14 +312,19 @@ void start_directory(const Scenario& scenario, const std::filesystem::path& dir,
   write_file_atomically(dir / "scenario.resolved.toml", resolved_toml(scenario));
 }
 
-// The particles as thermal field f has them: the store itself for field 0, a
-// copy with the field's temperatures (and materials' heat capacity, for
-// the CSV) otherwise.
+// The particles with thermal field f's temperatures (a copy, for f >= 1:
+// field 0's are the store's own).
 ParticleStore field_particles(const Simulation& sim, std::size_t f) {
   ParticleStore p = sim.particles();
   const std::span<const double> t = sim.field_temperatures(f);
   p.temperature.assign(t.begin(), t.end());
   return p;
+}
+
+// Case f's part of a checkpoint's loop state: the first case's at the top
+// (as a run of one case has it), case f's in "fields"[f - 1].
+const json& saved_case(const json& saved, std::size_t f) {
+  return f == 0 ? saved : saved.at("fields").at(f - 1);
 }
 
 // One case of a run as the loop writes it: its scenario, its run directory,
@@ -444,7 +449,7 @@ RunSession::RunSession(const std::vector<RunCase>& cases, const RunOptions& opti
   else
     loop_.first_step = sim().step_count();
   for (CaseOutput& c : cases_)
-    open_outputs(c, !resumed_ ? json() : c.field == 0 ? saved : saved.at("fields").at(c.field - 1));
+    open_outputs(c, resumed_ ? saved_case(saved, c.field) : json());
   judge_flow();
   session_first_step_ = sim().step_count();
   start_wall_ = omp_get_wtime();
@@ -482,9 +487,7 @@ void RunSession::build(const std::optional<SimulationSnapshot>& resumed, const j
     }
   }
   for (CaseOutput& c : cases_) {
-    const json* case_saved = !resumed_      ? nullptr
-                             : c.field == 0 ? &saved
-                                            : &saved.at("fields").at(c.field - 1);
+    const json* case_saved = resumed_ ? &saved_case(saved, c.field) : nullptr;
     if (drilling_)
       c.record.emplace(*drilling_, c.field, *c.scenario->tool, c.dir,
                        case_saved ? &case_saved->at("record") : nullptr);
