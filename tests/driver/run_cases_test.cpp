@@ -158,34 +158,32 @@ TEST(RunCases, BedsOfTwoConductivitiesWriteTheFilesOfTheirRunsAlone) {
             test::read_text(base / "alone_second" / "timeseries.csv"));
 }
 
-TEST(RunCases, ACaseWithOtherMechanicsIsRefusedNamingTheKey) {
-  const fs::path base = test::scratch_dir("run_cases_refused");
-  const std::vector<RunCase> cases = {
-      {drilling_case(base, "first", {}), base / "first"},
-      {drilling_case(base, "softer", {"material.0.shear_modulus_pa=2e7"}), base / "softer"}};
+// The first case and one with `overrides`, run together, are refused before
+// anything is written, naming the second case's file and `key`.
+void expect_refused_naming(const std::string& test, const std::vector<std::string>& overrides,
+                           const std::string& key) {
+  const fs::path base = test::scratch_dir(test);
+  const std::vector<RunCase> cases = {{drilling_case(base, "first", {}), base / "first"},
+                                      {drilling_case(base, "other", overrides), base / "other"}};
   try {
     run_cases(cases, into(base));
-    FAIL() << "a case with another shear modulus ran as a thermal field";
+    ADD_FAILURE() << "a case with " << overrides.front() << " ran as a thermal field";
   } catch (const ScenarioError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("softer.toml"), std::string::npos) << what;
-    EXPECT_NE(what.find("shear_modulus_pa"), std::string::npos) << what;
+    EXPECT_NE(what.find("other.toml"), std::string::npos) << what;
+    EXPECT_NE(what.find(key), std::string::npos) << what;
   }
   EXPECT_FALSE(fs::exists(base / "first" / "timeseries.csv"));
 }
 
+TEST(RunCases, ACaseWithOtherMechanicsIsRefusedNamingTheKey) {
+  expect_refused_naming("run_cases_refused", {"material.0.shear_modulus_pa=2e7"},
+                        "shear_modulus_pa");
+}
+
 TEST(RunCases, ACaseWithAnotherRowIntervalIsRefused) {
   // The rows bound the heat interval of every field (scenario/build.cpp).
-  const fs::path base = test::scratch_dir("run_cases_rows");
-  const std::vector<RunCase> cases = {
-      {drilling_case(base, "first", {}), base / "first"},
-      {drilling_case(base, "rows", {"output.timeseries_every_s=0.02"}), base / "rows"}};
-  try {
-    run_cases(cases, into(base));
-    FAIL() << "a case with another row interval ran as a thermal field";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("timeseries_every_s"), std::string::npos) << e.what();
-  }
+  expect_refused_naming("run_cases_rows", {"output.timeseries_every_s=0.02"}, "timeseries_every_s");
 }
 
 TEST(RunCases, TwoCasesIntoOneDirectoryAreRefused) {

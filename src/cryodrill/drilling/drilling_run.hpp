@@ -89,8 +89,8 @@ double highest_particle_top(const ParticleStore& particles, double axis_x_m, dou
 // scenario's (its rod's environment, its torque), whose drive is the run's.
 class DrillingHeat {
  public:
-  // The rod at its initial profile for the start tip height; `simulation`'s
-  // field is `field`. The tool's element temperatures are set by DrillingRun.
+  // The rod at its initial profile for the start tip height, for thermal
+  // field `field` of the run. DrillingRun gives the tool its temperatures.
   DrillingHeat(const DrillingSettings& settings, std::size_t field);
   // At the run's start, the tool set: the heat already counted, the interval
   // under way, the first state and, unless `output_dir` is empty, the tables
@@ -188,7 +188,8 @@ class DrillingRun {
   std::size_t add_field(DrillingRun other);
   std::size_t field_count() const { return heat_.size(); }
   // Field f's case has ended (its run alone would stop here): its rod stops
-  // and its tables get no more rows. A run ends no field but 0 by itself.
+  // and its tables get no more rows. run() and finished() follow field 0
+  // only; a driver of several cases ends the others with this.
   void end_field(std::size_t f) { heat_.at(f).ended_ = true; }
   const DrillingHeat& heat(std::size_t f) const { return heat_.at(f); }
 
