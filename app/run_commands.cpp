@@ -128,7 +128,8 @@ void add_run_commands(CLI::App& app) {
                   "A further case on the same mechanical run: a scenario that differs from the "
                   "first only in what the heat reads (conductivities, heat capacities, "
                   "temperatures, ice, the rod's heat model, the torque, outputs); repeatable. "
-                  "Each case writes OUTPUT/<its file's stem>; `cryodrill resume` the first")
+                  "Each case writes OUTPUT/<its file's stem>; the first one's directory holds "
+                  "the progress and the checkpoint (`cryodrill resume` it to continue them all)")
       ->check(CLI::ExistingFile);
   run->callback([run_args] { run_command(*run_args); });
 
