@@ -108,7 +108,6 @@ class DrillingHeat {
   // At a heat update: writes its rows unless they are written already.
   void write_final_rows(const Simulation& simulation, double run_time_s);
 
-  std::size_t field() const { return field_; }
   // The drilling torque prescribed at run time t_s (kConstant, kTimeSeries).
   double prescribed_torque_nm(double t_s) const;
   const ToolRod& rod() const { return rod_; }
@@ -186,7 +185,6 @@ class DrillingRun {
   // field's index. Throws std::invalid_argument when the drives differ
   // (pose, feed, rotation, domain, time scale) or the simulations do.
   std::size_t add_field(DrillingRun other);
-  std::size_t field_count() const { return heat_.size(); }
   // Field f's case has ended (its run alone would stop here): its rod stops
   // and its tables get no more rows. run() and finished() follow field 0
   // only; a driver of several cases ends the others with this.
