@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "cryodrill/particles/random_insertion.hpp"
 #include "support/fixtures.hpp"
@@ -122,6 +125,62 @@ TEST(NeighborList, RebuildIsRequestedAfterHalfTheSkin) {
   EXPECT_FALSE(list.needs_rebuild(p));
   p.position[17].x += 0.02 * skin;
   EXPECT_TRUE(list.needs_rebuild(p));
+}
+
+// The selected pairs in the order a pass visits them.
+std::vector<std::uint32_t> selected_pairs(const NeighborList& list,
+                                          std::span<const std::uint8_t> flagged) {
+  std::vector<std::uint32_t> visited;
+  list.for_each_selected_pair(
+      flagged, [&](std::uint32_t, std::uint32_t, std::uint32_t pair) { visited.push_back(pair); });
+  return visited;
+}
+
+TEST(NeighborList, UpdatedSelectionIsTheFreshSelectionPairForPair) {
+  // The dynamic domain's pattern: the lower part of the mixed bed frozen,
+  // then rounds of a few flags changing (sleepers, particles passing the
+  // floor), each one's selection updated from the changes only. After each
+  // round the updated list must visit the pairs a fresh select visits, in the
+  // same order, with the same count, and the pairs brute force says have a
+  // flagged particle.
+  const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
+  const ParticleStore p = mixed_bed(materials);
+  NeighborList updated;
+  updated.build(p, 0.2e-3);
+  std::vector<std::uint8_t> flagged(p.size());
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    flagged[i] = p.position[i].z > 0.008 ? 1 : 0;
+  updated.select(flagged);
+  std::uint32_t state = 12345;  // a small LCG: the rounds are the same on every machine
+  auto next = [&state] { return state = state * 1664525u + 1013904223u; };
+  for (int round = 0; round < 40; ++round) {
+    std::vector<std::uint32_t> changed;
+    const std::uint32_t count = 1 + next() % (round % 10 == 9 ? 400 : 12);
+    for (std::uint32_t c = 0; c < count; ++c) {
+      const std::uint32_t i = next() % p.size();
+      if (std::find(changed.begin(), changed.end(), i) != changed.end())
+        continue;
+      flagged[i] ^= 1;
+      changed.push_back(i);
+    }
+    updated.update_selection(flagged, changed);
+    NeighborList fresh;
+    fresh.build(p, 0.2e-3);
+    fresh.select(flagged);
+    const std::vector<std::uint32_t> expected = selected_pairs(fresh, flagged);
+    ASSERT_EQ(selected_pairs(updated, flagged), expected) << "round " << round;
+    ASSERT_EQ(updated.selected_pair_count(), expected.size()) << "round " << round;
+    std::size_t with_flag = 0;
+    for (const auto& [i, j] : pairs_within(p, 0.2e-3))
+      with_flag += (flagged[i] != 0 || flagged[j] != 0) ? 1 : 0;
+    ASSERT_EQ(expected.size(), with_flag) << "round " << round;
+  }
+  // A build clears the selection; an update then selects afresh.
+  updated.build(p, 0.2e-3);
+  EXPECT_TRUE(selected_pairs(updated, flagged).empty());
+  updated.update_selection(flagged, {});
+  EXPECT_EQ(updated.selected_pair_count(), selected_pairs(updated, flagged).size());
+  EXPECT_GT(updated.selected_pair_count(), 0u);
 }
 
 TEST(NeighborList, TangentialHistorySurvivesRebuild) {

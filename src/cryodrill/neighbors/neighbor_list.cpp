@@ -137,29 +137,77 @@ bool NeighborList::needs_rebuild(const ParticleStore& particles,
   return moved;
 }
 
+std::uint32_t NeighborList::selected_in_row(std::uint32_t i,
+                                            std::span<const std::uint8_t> flagged) const {
+  if (flagged[i] != 0)
+    return row_start_[i + 1] - row_start_[i];
+  std::uint32_t pairs = 0;
+  for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+    pairs += flagged[partner_[p]] != 0 ? 1 : 0;
+  return pairs;
+}
+
+void NeighborList::list_selected_rows(int s) {
+  std::vector<std::uint32_t>& rows = selected_rows_[s];
+  rows.clear();
+  for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k)
+    if (const std::uint32_t i = slab_particles_[k]; row_selected_[i] > 0)
+      rows.push_back(i);
+}
+
 void NeighborList::select(std::span<const std::uint8_t> flagged) {
-  // Rows of flagged particles whole; rows of the others for their flagged partners.
-  const int slabs = slab_count();
-  selected_start_.assign(slabs + 1, 0);
-  selected_rows_.clear();
+  const std::size_t n = row_count();
+  row_selected_.resize(n);
   selected_pairs_ = 0;
-  for (int s = 0; s < slabs; ++s) {
-    for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k) {
-      const std::uint32_t i = slab_particles_[k];
-      std::size_t pairs = 0;
-      if (flagged[i] != 0) {
-        pairs = row_start_[i + 1] - row_start_[i];
-      } else {
-        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
-          pairs += flagged[partner_[p]] != 0 ? 1 : 0;
-      }
-      if (pairs > 0) {
-        selected_rows_.push_back(i);
-        selected_pairs_ += pairs;
-      }
-    }
-    selected_start_[s + 1] = static_cast<std::uint32_t>(selected_rows_.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    row_selected_[i] = selected_in_row(i, flagged);
+    selected_pairs_ += row_selected_[i];
   }
+  selected_rows_.resize(std::max(slab_count(), 0));
+  for (int s = 0; s < slab_count(); ++s)
+    list_selected_rows(s);
+}
+
+void NeighborList::update_selection(std::span<const std::uint8_t> flagged,
+                                    std::span<const std::uint32_t> changed) {
+  const std::size_t n = row_count();
+  if (selected_rows_.empty() || row_selected_.size() != n) {
+    select(flagged);
+    return;
+  }
+  if (partner_of_start_.size() != n + 1) {
+    // The list transposed: for each particle, the rows it is a partner in.
+    partner_of_start_.assign(n + 1, 0);
+    for (const std::uint32_t j : partner_)
+      ++partner_of_start_[j + 1];
+    std::partial_sum(partner_of_start_.begin(), partner_of_start_.end(), partner_of_start_.begin());
+    partner_of_.resize(partner_.size());
+    std::vector<std::uint32_t> fill(partner_of_start_.begin(), partner_of_start_.end() - 1);
+    for (std::uint32_t i = 0; i < n; ++i)
+      for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+        partner_of_[fill[partner_[p]]++] = i;
+  }
+  // A changed flag changes the count of its own row and of the rows it is a
+  // partner in, and nothing else.
+  recount_rows_.clear();
+  for (const std::uint32_t m : changed) {
+    recount_rows_.push_back(m);
+    recount_rows_.insert(recount_rows_.end(), partner_of_.begin() + partner_of_start_[m],
+                         partner_of_.begin() + partner_of_start_[m + 1]);
+  }
+  std::sort(recount_rows_.begin(), recount_rows_.end());
+  recount_rows_.erase(std::unique(recount_rows_.begin(), recount_rows_.end()), recount_rows_.end());
+  slab_to_list_.assign(slab_count(), 0);
+  for (const std::uint32_t i : recount_rows_) {
+    const std::uint32_t pairs = selected_in_row(i, flagged);
+    if ((pairs > 0) != (row_selected_[i] > 0))
+      slab_to_list_[slab_of_[i]] = 1;
+    selected_pairs_ = selected_pairs_ - row_selected_[i] + pairs;
+    row_selected_[i] = pairs;
+  }
+  for (int s = 0; s < slab_count(); ++s)
+    if (slab_to_list_[s] != 0)
+      list_selected_rows(s);
 }
 
 void NeighborList::build(const ParticleStore& particles, double skin_m,
@@ -191,11 +239,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   partner_.clear();
   slab_start_.assign(1, 0);
   slab_particles_.clear();
+  slab_of_.clear();
   tangential.clear();
   contact_radius.clear();
-  selected_start_.assign(1, 0);
-  selected_rows_.clear();
-  selected_pairs_ = 0;
+  clear_selection();
   if (n == 0)
     return;
 
@@ -244,7 +291,8 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   sort_axis_ = axis;
   const int wanted_slabs = std::clamp(static_cast<int>(coordinate(extent, axis) / cutoff), 1, 512);
   const std::size_t per_slab = (n + wanted_slabs - 1) / wanted_slabs;
-  std::vector<std::uint32_t> slab_of(n);
+  std::vector<std::uint32_t>& slab_of = slab_of_;
+  slab_of.resize(n);
   int slab = 0;
   double slab_begin = coordinate(particles.position[by_coordinate[0]], axis);
   std::size_t in_slab = 0;
@@ -430,9 +478,19 @@ void NeighborList::restore(Snapshot snapshot) {
   build_count_ = snapshot.build_count;
   by_coordinate_.clear();
   sort_axis_ = -1;
-  selected_start_.assign(1, 0);
+  slab_of_.assign(row_count(), 0);
+  for (int s = 0; s < slab_count(); ++s)
+    for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k)
+      slab_of_[slab_particles_[k]] = static_cast<std::uint32_t>(s);
+  clear_selection();
+}
+
+void NeighborList::clear_selection() {
   selected_rows_.clear();
+  row_selected_.clear();
   selected_pairs_ = 0;
+  partner_of_start_.clear();
+  partner_of_.clear();
 }
 
 }  // namespace cryodrill

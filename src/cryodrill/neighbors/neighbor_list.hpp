@@ -28,7 +28,11 @@
 // - A selection (select) restricts a pass to the pairs with at least one
 //   flagged particle: the rows of flagged particles and of unflagged ones with
 //   a flagged partner, in the list's order. The dynamic domain uses it so that
-//   pairs of two frozen particles cost nothing.
+//   pairs of two frozen particles cost nothing. When a few flags change
+//   (sleepers waking, particles passing the domain floor: most steps),
+//   update_selection counts again only the rows those particles are in and
+//   lists again only those rows' slabs; the selection is the same as a
+//   fresh select's.
 #pragma once
 
 #include <cstdint>
@@ -75,6 +79,11 @@ class NeighborList {
   // Selects the pairs with flagged[i] or flagged[j] (one flag per particle).
   // A build clears the selection; select again after it.
   void select(std::span<const std::uint8_t> flagged);
+  // The same selection after only the flags of `changed` differ from those
+  // of the last select or update (each listed once). Selects afresh when
+  // there is no selection to update (after a build or a restore).
+  void update_selection(std::span<const std::uint8_t> flagged,
+                        std::span<const std::uint32_t> changed);
   std::size_t selected_pair_count() const { return selected_pairs_; }
   // As for_each_pair, over the selected pairs only, in the same order.
   // `flagged` must be the flags the selection was made with.
@@ -106,10 +115,27 @@ class NeighborList {
   std::vector<Vec3> position_at_build_;
   double skin_ = 0.0;
   std::uint64_t build_count_ = 0;
-  // The selection: rows to visit, per slab (derived, not in the snapshot).
-  std::vector<std::uint32_t> selected_start_;  // slabs+1, into selected_rows_
-  std::vector<std::uint32_t> selected_rows_;   // first particles, in slab order
+  std::size_t row_count() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+  // Pairs of a row the selection visits: all of them when its particle is
+  // flagged, else those with a flagged partner.
+  std::uint32_t selected_in_row(std::uint32_t i, std::span<const std::uint8_t> flagged) const;
+  // Lists slab s's rows that have a selected pair, in slab order.
+  void list_selected_rows(int s);
+  // No selection, and no transposed list (after a build or a restore).
+  void clear_selection();
+
+  std::vector<std::uint32_t> slab_of_;  // per particle (derived, not in the snapshot)
+  // The selection (derived, not in the snapshot; empty: none made since the
+  // last build).
+  std::vector<std::vector<std::uint32_t>>
+      selected_rows_;                        // per slab: first particles, in slab order
+  std::vector<std::uint32_t> row_selected_;  // per particle: its row's selected pairs
   std::size_t selected_pairs_ = 0;
+  // The rows each particle is a partner in (made at the first update after a
+  // build; empty: not made), and update_selection's scratch.
+  std::vector<std::uint32_t> partner_of_start_, partner_of_;
+  std::vector<std::uint32_t> recount_rows_;
+  std::vector<std::uint8_t> slab_to_list_;
   // The particles by coordinate along the slab axis at the last build
   // (derived, not in the snapshot; empty: sort afresh).
   std::vector<std::uint32_t> by_coordinate_;
@@ -139,12 +165,11 @@ void NeighborList::for_each_pair(Visit&& visit, EndSlab&& end_slab) const {
 template <class Visit, class EndSlab>
 void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
                                           EndSlab&& end_slab) const {
-  const int slabs = static_cast<int>(selected_start_.size()) - 1;
+  const int slabs = static_cast<int>(selected_rows_.size());
   for (int parity = 0; parity < 2; ++parity) {
 #pragma omp for schedule(dynamic, 1)
     for (int s = parity; s < slabs; s += 2) {
-      for (std::uint32_t k = selected_start_[s]; k < selected_start_[s + 1]; ++k) {
-        const std::uint32_t i = selected_rows_[k];
+      for (const std::uint32_t i : selected_rows_[s]) {
         const bool row_flagged = flagged[i] != 0;
         for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
           if (row_flagged || flagged[partner_[p]] != 0)

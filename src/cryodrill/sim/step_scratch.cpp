@@ -40,8 +40,13 @@ void ActiveSet::update(NeighborList& neighbors) {
     return;
   }
   stale = false;
+  changed.clear();
+  for (const std::uint32_t i : index)
+    if (moving[i] == 0)
+      changed.push_back(i);
   std::erase_if(index, [this](std::uint32_t i) { return moving[i] == 0; });
   std::sort(added.begin(), added.end());
+  changed.insert(changed.end(), added.begin(), added.end());
   const std::size_t old_size = index.size();
   index.insert(index.end(), added.begin(), added.end());
   std::inplace_merge(index.begin(), index.begin() + old_size, index.end());
@@ -52,7 +57,7 @@ void ActiveSet::update(NeighborList& neighbors) {
     index.clear();
     return;
   }
-  neighbors.select(moving);
+  neighbors.update_selection(moving, changed);
 }
 
 void ActiveSet::sort_frozen(const std::vector<Vec3>& position) {

@@ -44,6 +44,7 @@ struct ActiveSet {
   // Scratch of the domain stage and the sleep update.
   std::vector<std::uint32_t> fresh_frozen;
   std::vector<std::uint32_t> fell_asleep;
+  std::vector<std::uint32_t> changed;  // by update(): the particles whose flag changed
 
   // The integrated particles as 0 .. count() - 1.
   std::size_t count() const { return all_moving ? moving.size() : index.size(); }
