@@ -17,7 +17,8 @@
 // serves the runs with and without the change. `--run-dir DIR` times the
 // steps from the last checkpoint of a `cryodrill run -o DIR` (its
 // scenario.resolved.toml and checkpoint.ckpt) instead: any depth a run has
-// reached, with no warm-up. `--field FILE` (repeatable) adds a further case
+// reached, with no warm-up; a run of several cases (`cryodrill run --field`)
+// is timed with all its cases. `--field FILE` (repeatable) adds a further case
 // on the same mechanics to the timed steps as a thermal field (docs/speed.md,
 // "Several cases from one mechanical run"), starting from the same warm
 // state: the cost of each further field.
@@ -117,6 +118,9 @@ std::optional<Options> parse_options(int argc, char** argv) {
 struct WarmState {
   SimulationSnapshot simulation;
   std::string run;
+  // A --run-dir of several cases: the further cases, whose state is in
+  // `simulation` and `run` with the first case's.
+  std::vector<Scenario> fields;
 };
 
 struct TimedRun {
@@ -184,9 +188,19 @@ DrillingRun warm_run(const Scenario& scenario, const WarmState& warm) {
 TimedRun time_steps(const Scenario& scenario, const std::vector<Scenario>& fields,
                     const WarmState& warm, const Options& options, int threads) {
   omp_set_num_threads(threads);
-  DrillingRun run = warm_run(scenario, warm);
-  for (const Scenario& field : fields)
-    run.add_field(warm_run(field, warm));
+  DrillingRun run = build_drilling_run(scenario);
+  if (warm.fields.empty()) {
+    run.mutable_simulation().restore(warm.simulation);
+    run.restore_state(warm.run, {});
+    for (const Scenario& field : fields)
+      run.add_field(warm_run(field, warm));
+  } else {
+    // The run's own cases, then its state, as `cryodrill resume` builds them.
+    for (const Scenario& field : warm.fields)
+      run.add_field(build_drilling_run(field));
+    run.mutable_simulation().restore(warm.simulation);
+    run.restore_state(warm.run, {});
+  }
   const Simulation& sim = run.simulation();
 
   const auto stages_before = sim.stage_seconds();
@@ -261,11 +275,17 @@ int run(const Options& options) {
   WarmState warm;
   if (!options.run_dir.empty()) {
     RunCheckpoint checkpoint = read_run_checkpoint(options.run_dir);
-    if (!checkpoint.fields.empty())
-      throw std::invalid_argument(fmt::format(
-          "{} is a run of {} cases: --run-dir takes a run of one (add cases with --field)",
-          options.run_dir.string(), 1 + checkpoint.fields.size()));
-    warm = {std::move(checkpoint.snapshot), std::move(checkpoint.drilling_state)};
+    if (!checkpoint.fields.empty() && !fields.empty())
+      throw std::invalid_argument(fmt::format("{} is a run of {} cases: --field adds none to it",
+                                              options.run_dir.string(),
+                                              1 + checkpoint.fields.size()));
+    warm = {std::move(checkpoint.snapshot), std::move(checkpoint.drilling_state), {}};
+    for (const RunCase& field : checkpoint.fields) {
+      fmt::print("config field {} (of the run)\n", field.dir.string());
+      const Scenario loaded =
+          load_scenario_file(field.dir / "scenario.resolved.toml", timed_overrides);
+      warm.fields.push_back(with_prepared_sample(loaded, default_sample_cache(), &std::cout));
+    }
     fmt::print("warm state={} step={}\n", (options.run_dir / "checkpoint.ckpt").string(),
                warm.simulation.counters.step_count);
   } else if (!options.state.empty() && std::filesystem::exists(options.state)) {
