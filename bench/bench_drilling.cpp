@@ -299,7 +299,7 @@ int run(const Options& options) {
     run.run_until(options.warm_fraction * run.feed_end_s());
     while (!run.at_heat_update())
       run.step();
-    warm = {run.simulation().snapshot(), run.state_text()};
+    warm = {run.simulation().snapshot(), run.state_text(), {}};
     const ToolBody& tool = *run.simulation().tool();
     const auto& cells = tool.grid().cells();
     fmt::print("tool triangles={} grid_cells={}x{}x{} cell_size_m={:.3e}\n",

@@ -71,7 +71,7 @@ TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
 TEST(NeighborList, RebuildAfterAFewMovedIsTheFullBuildRowForRow) {
   // A fifth of the mixed bed moves, some far (across slabs and size-level
   // cells), the rest stays put: the rebuild that keeps the old pairs of two
-  // unmoved spheres (at most half moved) must give exactly the list a fresh
+  // unmoved spheres (at most 85 % moved) must give exactly the list a fresh
   // full build gives, and the pairs brute force finds. The carried spring of
   // an unmoved pair survives.
   const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});

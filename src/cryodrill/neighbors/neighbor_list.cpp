@@ -13,9 +13,11 @@ namespace {
 
 // Rows per chunk of the parallel search (each chunk fills its own buffer).
 constexpr std::size_t kChunk = 256;
-// A build is incremental while at most 1/kIncrementalDivisor of the particles
-// moved since the last one; beyond that a full search costs less.
-constexpr std::size_t kIncrementalDivisor = 2;
+// A build is incremental while at most this share of the particles moved
+// since the last one; beyond it a full search costs less. Measured on the
+// 3 wt% paper case at 44 mm (docs/speed.md): the incremental build is 27 %
+// cheaper at 62 % moved, 12-14 % at 77 %, and as dear at 91 %.
+constexpr double kIncrementalMaxShare = 0.85;
 
 double coordinate(const Vec3& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
@@ -227,7 +229,8 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
       moved_count += moved[i];
     }
   }
-  const bool incremental = moved_count <= n / kIncrementalDivisor;
+  const bool incremental =
+      static_cast<double>(moved_count) <= kIncrementalMaxShare * static_cast<double>(n);
   skin_ = skin_m;
   ++build_count_;
   position_at_build_ = particles.position;

@@ -19,12 +19,12 @@
 // - The list is rebuilt when any particle has moved more than half the skin
 //   since the last build; contact state (tangential spring and contact radius) is
 //   carried over from the old list pair by pair.
-// - A rebuild where few particles moved (at most half, none renumbered) keeps
-//   the old pairs of two unmoved particles, which are still exact (radii and
-//   the skin do not change between builds), and searches only around the
-//   moved ones. The list is the same as a full
-//   build's, row for row: only its cost differs (the dynamic domain and
-//   sleeping leave most of a drilled sample still).
+// - A rebuild after which at most 85 % of the particles moved (none
+//   renumbered) keeps the old pairs of two unmoved particles, which are still
+//   exact (radii and the skin do not change between builds), and searches
+//   only around the moved ones. The list is the same as a full build's, row
+//   for row: only its cost differs (the dynamic domain and sleeping leave
+//   much of a drilled sample still).
 // - A selection (select) restricts a pass to the pairs with at least one
 //   flagged particle: the rows of flagged particles and of unflagged ones with
 //   a flagged partner, in the list's order. The dynamic domain uses it so that
