@@ -16,7 +16,8 @@ Scenario paper_case(const std::vector<std::string>& overrides = {}) {
 
 TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
   const std::uint64_t key = sample_preparation_hash(paper_case());
-  // Not shaping: the particles' conductivity, conduction modulus and heat capacity, the threads,
+  // Not shaping: the particles' conductivity, conduction modulus and heat capacity, the heat
+  // interval's fraction, the threads,
   // the time scale, sleeping (a preparation never sleeps), the drilling, and
   // the run's step where [sample] gives the preparation's.
   EXPECT_EQ(sample_preparation_hash(paper_case(
@@ -25,7 +26,7 @@ TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
                  "simulation.time_scale=10.0", "simulation.sleep.enabled=true",
                  "simulation.sleep.rest_time_s=0.02", "drilling.feed_mm_min=25.0",
                  "simulation.rayleigh_fraction=0.3", "sample.ice_wt_pct=5.0",
-                 "sample.zone.0.ice_wt_pct=4.0"})),
+                 "sample.zone.0.ice_wt_pct=4.0", "simulation.thermal_fraction=0.1"})),
             key);
   // Shaping: the container, a zone, the shear modulus, the friction, the step.
   for (const char* change : {"sample.height_m=0.12", "sample.zone.0.diameter_m=0.0012",

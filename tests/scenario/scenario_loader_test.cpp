@@ -137,6 +137,7 @@ void expect_same_settings(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.simulation.rayleigh_fraction, b.simulation.rayleigh_fraction);
   EXPECT_EQ(a.simulation.gravity_m_s2, b.simulation.gravity_m_s2);
   EXPECT_EQ(a.simulation.thermal_every, b.simulation.thermal_every);
+  EXPECT_EQ(a.simulation.thermal_fraction, b.simulation.thermal_fraction);
   EXPECT_EQ(a.simulation.neighbor_skin_m, b.simulation.neighbor_skin_m);
   EXPECT_EQ(a.simulation.threads, b.simulation.threads);
   EXPECT_EQ(a.output.timeseries_every_s, b.output.timeseries_every_s);
@@ -443,6 +444,8 @@ TEST(ScenarioLoader, OutOfRangeValuesAreRejected) {
                        "test.toml:2: output.timeseries_every_s: must be > 0"));
   EXPECT_TRUE(contains(error_of("[simulation]\nthermal_every = -1\n" + std::string(kMinimal)),
                        "simulation.thermal_every: must be >= 0"));
+  EXPECT_TRUE(contains(error_of("[simulation]\nthermal_fraction = 1.5\n" + std::string(kMinimal)),
+                       "test.toml:2: simulation.thermal_fraction: must be in (0, 1] (got 1.5)"));
   EXPECT_TRUE(contains(error_of("[simulation]\nduration_s = inf\n" + std::string(kMinimal)),
                        "simulation.duration_s: must be a finite number"));
   // Accepted by the loader once, then refused inside the engine with no key.
@@ -778,6 +781,20 @@ TEST(ScenarioResolved, ProgressPacingIsWrittenButNotHashed) {
   EXPECT_EQ(hashed, without);
   EXPECT_TRUE(contains(error_of(std::string(kMinimal), {"output.progress_every_wall_s=-1"}),
                        "output.progress_every_wall_s: must be >= 0"));
+}
+
+TEST(ScenarioResolved, TheThermalFractionIsWrittenOnlyWhereItIsSet) {
+  // At its default it is not written, so the hashes of scenarios (and the
+  // checkpoints of runs) made before the key existed are those of before.
+  const Scenario plain = load(kMinimal);
+  EXPECT_EQ(plain.simulation.thermal_fraction, kThermalFraction);
+  EXPECT_FALSE(contains(resolved_toml(plain), "thermal_fraction"));
+  const Scenario coarse = load(kMinimal, {"simulation.thermal_fraction=0.1"});
+  EXPECT_EQ(coarse.simulation.thermal_fraction, 0.1);
+  const std::string resolved = resolved_toml(coarse);
+  EXPECT_TRUE(contains(resolved, "thermal_fraction = 0.1\n")) << resolved;
+  expect_same_settings(coarse, load(resolved));
+  EXPECT_NE(hashed_toml(coarse), hashed_toml(plain));
 }
 
 TEST(ScenarioResolved, TheConductionModulusIsWrittenOnlyWhereItIsGiven) {

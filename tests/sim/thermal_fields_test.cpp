@@ -30,8 +30,11 @@ MaterialTable materials(double k, double c) {
 }
 
 // The heat interval derived, so that each field finds its own.
-Simulation bed(double k, double c, double temperature_k) {
-  return test::small_bed(materials(k, c), SimulationConfig{}, {0.0, 0.0, -0.2}, temperature_k);
+Simulation bed(double k, double c, double temperature_k,
+               double thermal_fraction = kThermalFraction) {
+  SimulationConfig config;
+  config.thermal_fraction = thermal_fraction;
+  return test::small_bed(materials(k, c), config, {0.0, 0.0, -0.2}, temperature_k);
 }
 
 Simulation bed_with_two_fields() {
@@ -62,6 +65,34 @@ TEST(ThermalFields, AFieldEndsAsItsOwnSimulationBitForBit) {
   EXPECT_EQ(both.particles().temperature, first.particles().temperature);
   EXPECT_EQ(both.particles().position, first.particles().position);
   EXPECT_EQ(both.wall_heat_j(), first.wall_heat_j());
+}
+
+TEST(ThermalFields, AFieldWithItsOwnThermalFractionEndsAsItsOwnSimulation) {
+  // The other case with ten times the default fraction of the stability
+  // bound: its interval is the one its simulation alone derives, and it ends
+  // as that simulation, bit for bit.
+  Simulation fine = bed(kOtherK, kOtherC, kOtherT);
+  Simulation coarse = bed(kOtherK, kOtherC, kOtherT, 0.1);
+  Simulation both = bed(2.1, 200.0, 250.0);
+  both.add_thermal_field(coarse);
+  for (int s = 0; s < kSteps; ++s) {
+    both.step();
+    fine.step();
+    coarse.step();
+  }
+  const ThermalField& field = both.thermal_field(1);
+  EXPECT_EQ(field.temperature_k, coarse.particles().temperature);
+  EXPECT_EQ(field.heat.wall_heat_j, coarse.wall_heat_j());
+  EXPECT_EQ(field.heat.thermal_every, coarse.thermal_every());
+  // The largest N with N dt <= f tau: ten times the default's, give or take
+  // the rounding down and the settling bed's tau between the two runs' last
+  // updates (which fall on different steps).
+  ASSERT_LT(coarse.thermal_every(), kMaxThermalEvery) << "the test needs an interval below the cap";
+  EXPECT_NEAR(static_cast<double>(coarse.thermal_every()) / fine.thermal_every(), 10.0, 1.0)
+      << coarse.thermal_every() << " against " << fine.thermal_every();
+  EXPECT_THROW(both.add_thermal_field(materials(kOtherK, kOtherC),
+                                      std::vector<double>(both.particles().size(), kOtherT), 1.5),
+               std::invalid_argument);
 }
 
 TEST(ThermalFields, SurviveACheckpoint) {

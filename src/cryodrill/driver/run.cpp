@@ -192,6 +192,7 @@ std::string mechanical_toml(const Scenario& scenario) {
   m.output = OutputSettings{};
   m.output.timeseries_every_s = rows_every_s;
   m.simulation.threads = 0;
+  m.simulation.thermal_fraction = SimulationSettings{}.thermal_fraction;  // each field's own
   for (MaterialSettings& material : m.materials) {
     material.conductivity_w_mk = MaterialSettings{}.conductivity_w_mk;
     material.conduction_shear_modulus_pa = MaterialSettings{}.conduction_shear_modulus_pa;

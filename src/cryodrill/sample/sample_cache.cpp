@@ -45,8 +45,10 @@ std::uint64_t sample_preparation_hash(const Scenario& scenario) {
     for (SampleZoneSettings& zone : shaping.sample->zones)
       zone.ice_wt_pct = 0.0;
   }
-  // The preparation is isothermal: conductivities and heat capacities do not
-  // shape it, so the paper's cases that differ only in them share a sample.
+  // The preparation is isothermal: conductivities, heat capacities and the
+  // heat interval do not shape it, so the paper's cases that differ only in
+  // them share a sample.
+  shaping.simulation.thermal_fraction = SimulationSettings{}.thermal_fraction;
   for (MaterialSettings& material : shaping.materials) {
     material.conductivity_w_mk = MaterialSettings{}.conductivity_w_mk;
     material.conduction_shear_modulus_pa = MaterialSettings{}.conduction_shear_modulus_pa;

@@ -90,6 +90,7 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   c.rayleigh_fraction = s.rayleigh_fraction;
   c.gravity_m_s2 = s.gravity_m_s2;
   c.thermal_every = s.thermal_every;
+  c.thermal_fraction = s.thermal_fraction;
   c.sleep = s.sleep;
   // Rows are taken at heat updates: at least four heat updates per row, in
   // the simulation's time (physical / S).

@@ -147,6 +147,13 @@ void write_duration(const KeyWriter& writer, const SimulationSettings& simulatio
     writer.line("duration_s", format_number(simulation.duration_s));
 }
 
+// Written only when set: a run or checkpoint made before the key existed
+// keeps its settings hash (the resolved text is hashed), and reads back the same.
+void write_thermal_fraction(const KeyWriter& writer, const SimulationSettings& simulation) {
+  if (simulation.thermal_fraction != SimulationSettings{}.thermal_fraction)
+    writer.line("thermal_fraction", format_number(simulation.thermal_fraction));
+}
+
 // [simulation]
 const std::vector<Key<SimulationSettings>>& simulation_keys() {
   static const std::vector<Key<SimulationSettings>> keys = {
@@ -176,8 +183,18 @@ const std::vector<Key<SimulationSettings>>& simulation_keys() {
        .unit = "steps",
        .field = &SimulationSettings::thermal_every,
        .meaning = "Mechanical steps per thermal update. `0` means derived at every update from "
-                  "the thermal stability bound: N dt <= 0.01 min(m c / sum H), clamped to [1, "
-                  "1000] (docs/model.md, \"Sub-cycling\")."},
+                  "the thermal stability bound: N dt <= `thermal_fraction` × min(m c / sum H), "
+                  "clamped to [1, 1000] (docs/model.md, \"Sub-cycling\")."},
+      {.name = "thermal_fraction",
+       .unit = "1",
+       .field = &SimulationSettings::thermal_fraction,
+       .bounds = {0.0, false, 1.0, true},
+       .write = write_thermal_fraction,
+       .meaning = "Fraction of the stability bound a derived thermal interval takes "
+                  "(`thermal_every = 0`). Above 1 the explicit update is unstable; the mechanics "
+                  "do not depend on it, the temperatures do (docs/speed.md, \"The heat "
+                  "interval\"). Written in the resolved scenario only when not the default. A "
+                  "further case of a run (`cryodrill run --field`) may set its own."},
       {.name = "neighbor_skin_m",
        .unit = "m",
        .field = &SimulationSettings::neighbor_skin_m,

@@ -19,6 +19,7 @@
 #include "cryodrill/mesh/auger.hpp"
 #include "cryodrill/particles/region.hpp"
 #include "cryodrill/scenario/drilling_settings.hpp"
+#include "cryodrill/sim/simulation_model.hpp"
 #include "cryodrill/sim/sleep_settings.hpp"
 
 namespace cryodrill {
@@ -28,7 +29,9 @@ struct SimulationSettings {
   double time_step_s = 0.0;        // 0: rayleigh_fraction x Rayleigh time of the smallest particle
   double rayleigh_fraction = 0.2;  // (0, 1]
   Vec3 gravity_m_s2 = {0.0, 0.0, -9.81};
-  int thermal_every = 0;         // mechanical steps per thermal update; 0: derived
+  int thermal_every = 0;  // mechanical steps per thermal update; 0: derived
+  // A derived interval: N dt <= thermal_fraction x the shortest m c / sum H.
+  double thermal_fraction = kThermalFraction;
   double neighbor_skin_m = 0.0;  // Verlet skin; 0: 0.4 x smallest radius
   int threads = 0;               // OpenMP threads; 0: the OpenMP default (CLI --threads wins)
   // Time scaling S (DESIGN.md 1.6): the mechanics run S times faster (rpm and

@@ -52,6 +52,10 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   model.materials = std::move(materials);
   model.gravity_m_s2 = config.gravity_m_s2;
   model.fixed_thermal_every = config.thermal_every;
+  if (!(config.thermal_fraction > 0.0 && config.thermal_fraction <= 1.0))
+    throw std::invalid_argument(
+        "thermal_fraction must be in (0, 1]: above 1 the explicit heat update is unstable");
+  model.thermal_fraction = config.thermal_fraction;
   model.max_thermal_interval_s = config.max_thermal_interval_s;
   model.sleep = sleep;
   double min_radius = std::numeric_limits<double>::max();
@@ -396,7 +400,8 @@ bool same_mechanics(const MaterialTable& a, const MaterialTable& b) {
 }  // namespace
 
 std::size_t Simulation::add_thermal_field(MaterialTable materials,
-                                          std::vector<double> temperature_k) {
+                                          std::vector<double> temperature_k,
+                                          double thermal_fraction) {
   const std::size_t n = state_.particles.size();
   if (temperature_k.size() != n)
     throw std::invalid_argument("a thermal field needs one temperature per particle (" +
@@ -406,7 +411,10 @@ std::size_t Simulation::add_thermal_field(MaterialTable materials,
     throw std::invalid_argument(
         "a thermal field's materials must have the simulation's mechanical constants (density, "
         "shear modulus, Poisson ratio, friction, restitution): only k and c may differ");
+  if (!(thermal_fraction > 0.0 && thermal_fraction <= 1.0))
+    throw std::invalid_argument("a thermal field's thermal_fraction must be in (0, 1]");
   model_.field_materials.push_back(std::move(materials));
+  model_.field_thermal_fraction.push_back(thermal_fraction);
   ThermalField& field = state_.fields.emplace_back();
   field.temperature_k = std::move(temperature_k);
   if (tool_)
@@ -465,7 +473,8 @@ std::size_t Simulation::add_thermal_field(const Simulation& other) {
     throw std::invalid_argument(
         "a thermal field's simulation must be at this one's mechanical state (particles, time, "
         "tool)");
-  const std::size_t f = add_thermal_field(other.model_.materials, b.temperature);
+  const std::size_t f =
+      add_thermal_field(other.model_.materials, b.temperature, other.model_.thermal_fraction);
   ThermalField& field = state_.fields[f - 1];
   field.heat = other.state_.heat;
   if (other.tool_) {

@@ -168,11 +168,14 @@ class Simulation {
   // over the same contacts, and give it the temperatures a simulation with
   // its materials alone would have, bit for bit. Its rod elements are set in
   // mutable_thermal_field(f).element_temperature_k, as the ToolBody's for
-  // field 0. Throws std::invalid_argument for other mechanical constants or
-  // a temperature count that is not the particle count.
-  std::size_t add_thermal_field(MaterialTable materials, std::vector<double> temperature_k);
-  // The same with `other`'s field 0 (its materials, particle temperatures,
-  // heat account, and its tool's element temperatures and heat): another
+  // field 0; `thermal_fraction` sets its derived interval, as the config's
+  // does field 0's. Throws std::invalid_argument for other mechanical
+  // constants, a temperature count that is not the particle count, or a
+  // fraction outside (0, 1].
+  std::size_t add_thermal_field(MaterialTable materials, std::vector<double> temperature_k,
+                                double thermal_fraction = kThermalFraction);
+  // The same with `other`'s field 0 (its materials, thermal fraction, particle
+  // temperatures, heat account, and its tool's element temperatures and heat): another
   // simulation at this one's mechanical state (particles, tool or none) that
   // differs in what the heat sees. Throws std::invalid_argument when the
   // states differ.

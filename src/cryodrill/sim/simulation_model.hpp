@@ -14,11 +14,21 @@
 
 namespace cryodrill {
 
+// The heat-update interval the stability bound gives: the largest N with
+// N dt <= thermal_fraction x min_i m_i c_i / sum_j H_ij, clamped to
+// [1, kMaxThermalEvery]; the fraction is kThermalFraction unless a scenario
+// sets another ([simulation] thermal_fraction).
+constexpr double kThermalFraction = 0.01;
+constexpr int kMaxThermalEvery = 1000;
+
 struct SimulationConfig {
   double time_step_s = 0.0;  // 0: rayleigh_fraction x Rayleigh time of the smallest particle
   double rayleigh_fraction = 0.2;
   Vec3 gravity_m_s2 = {0.0, 0.0, -9.81};
   int thermal_every = 0;  // mechanical steps per heat update; 0: derived each update
+  // A derived interval: the largest N with N dt <= thermal_fraction x the
+  // shortest m c / sum H (stable up to 1; docs/model.md, "Sub-cycling").
+  double thermal_fraction = kThermalFraction;
   // A derived interval is also kept at or below this (s of simulation time;
   // 0: no limit but kMaxThermalEvery), so that outputs taken at heat updates
   // come as often as asked.
@@ -34,22 +44,20 @@ struct SimulationModel {
   double skin_m = 0.0;
   double max_radius_m = 0.0;            // of any particle
   int fixed_thermal_every = 0;          // from the config; 0: derived at each heat update
+  double thermal_fraction = 0.0;        // of a derived interval, field 0's
   double max_thermal_interval_s = 0.0;  // 0: none
   SleepSettings sleep;
   std::uint32_t sleep_after_steps = 0;  // rest_time_s in steps (sleeping on)
   // The materials of thermal fields 1, 2, ... (SimulationState::fields): the
   // same mechanical constants as `materials`, their own k and c.
   std::vector<MaterialTable> field_materials;
+  std::vector<double> field_thermal_fraction;  // theirs, as thermal_fraction
 };
 
 // Rayleigh time of a sphere: pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
 double rayleigh_time(double radius_m, double density_kg_m3, double shear_modulus_pa,
                      double poisson_ratio);
 
-// The heat-update interval the stability bound gives: the largest N with
-// N dt <= kThermalFraction x min_i m_i c_i / sum_j H_ij, clamped to [1, kMaxThermalEvery].
-constexpr double kThermalFraction = 0.01;
-constexpr int kMaxThermalEvery = 1000;
 // Below this many particles the store is never reordered (nothing to gain).
 constexpr std::size_t kReorderMinParticles = 2048;
 // The store is sorted in space at the first neighbour build and then at every

@@ -16,11 +16,12 @@ namespace cryodrill {
 
 namespace {
 
-// What one heat update advances: a field's materials (k and c),
-// temperatures, heat flow buffer and account, and the tool's rod elements
-// in that field (both null without a tool) and the tool's material.
+// What one heat update advances: a field's materials (k and c) and thermal
+// fraction, temperatures, heat flow buffer and account, and the tool's rod
+// elements in that field (both null without a tool) and the tool's material.
 struct HeatTarget {
   const MaterialTable& materials;
+  double thermal_fraction;
   std::vector<double>& temperature;
   std::vector<double>& heat_flow;
   HeatAccount& heat;
@@ -156,7 +157,7 @@ void advance_heat(const SimulationModel& model, const HeatTarget& target,
   if (model.fixed_thermal_every > 0) {
     account.thermal_every = model.fixed_thermal_every;
   } else {
-    double steps = kThermalFraction * min_time_constant / model.time_step_s;
+    double steps = target.thermal_fraction * min_time_constant / model.time_step_s;
     if (model.max_thermal_interval_s > 0.0)
       steps = std::min(steps, model.max_thermal_interval_s / model.time_step_s);
     account.thermal_every =
@@ -169,6 +170,7 @@ void advance_heat(const SimulationModel& model, const HeatTarget& target,
 void update_heat(const SimulationModel& model, ToolBody* tool, SimulationState& state,
                  StepScratch& scratch, double dt_heat) {
   const HeatTarget target{model.materials,
+                          model.thermal_fraction,
                           state.particles.temperature,
                           state.particles.heat_flow,
                           state.heat,
@@ -182,6 +184,7 @@ void update_field_heat(const SimulationModel& model, const ToolBody* tool, Simul
                        StepScratch& scratch, std::size_t field, double dt_heat) {
   ThermalField& f = state.fields[field - 1];
   const HeatTarget target{model.field_materials[field - 1],
+                          model.field_thermal_fraction[field - 1],
                           f.temperature_k,
                           scratch.heat.field_heat_flow,
                           f.heat,
