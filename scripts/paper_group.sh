@@ -12,11 +12,12 @@
 # SIGINT and continue it with `cryodrill resume RUN_ROOT/GROUP/air_<GROUP>`.
 # The twins' scenarios are the cases' with torque_nm = 0.0, written under
 # RUN_ROOT/GROUP-scenarios/. Options after RUN_ROOT go to `cryodrill run`
-# (e.g. --threads 2, or --set drilling.depth_mm=20 for every case).
+# (e.g. --threads 1, with two groups running at a time: docs/results.md; or
+# --set drilling.depth_mm=20 for every case).
 set -euo pipefail
 
 if [[ $# -lt 2 ]]; then
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 group=$1
