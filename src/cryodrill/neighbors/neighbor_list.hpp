@@ -31,8 +31,8 @@
 //   pairs of two frozen particles cost nothing. When a few flags change
 //   (sleepers waking, particles passing the domain floor: most steps),
 //   update_selection counts again only the rows those particles are in and
-//   lists again only those rows' slabs; the selection is the same as a
-//   fresh select's.
+//   lists again only the slabs where a row joined or left the selection;
+//   the selection is the same as a fresh select's.
 #pragma once
 
 #include <cstdint>
@@ -126,10 +126,10 @@ class NeighborList {
 
   std::vector<std::uint32_t> slab_of_;  // per particle (derived, not in the snapshot)
   // The selection (derived, not in the snapshot; empty: none made since the
-  // last build).
-  std::vector<std::vector<std::uint32_t>>
-      selected_rows_;                        // per slab: first particles, in slab order
-  std::vector<std::uint32_t> row_selected_;  // per particle: its row's selected pairs
+  // last build): per slab, the first particles of the rows it visits, in slab
+  // order; per particle, the pairs of its row it visits.
+  std::vector<std::vector<std::uint32_t>> selected_rows_;
+  std::vector<std::uint32_t> row_selected_;
   std::size_t selected_pairs_ = 0;
   // The rows each particle is a partner in (made at the first update after a
   // build; empty: not made), and update_selection's scratch.
