@@ -188,10 +188,8 @@ DrillingRun warm_run(const Scenario& scenario, const WarmState& warm) {
 TimedRun time_steps(const Scenario& scenario, const std::vector<Scenario>& fields,
                     const WarmState& warm, const Options& options, int threads) {
   omp_set_num_threads(threads);
-  DrillingRun run = build_drilling_run(scenario);
+  DrillingRun run = warm.fields.empty() ? warm_run(scenario, warm) : build_drilling_run(scenario);
   if (warm.fields.empty()) {
-    run.mutable_simulation().restore(warm.simulation);
-    run.restore_state(warm.run, {});
     for (const Scenario& field : fields)
       run.add_field(warm_run(field, warm));
   } else {
