@@ -41,10 +41,12 @@ void ActiveSet::update(NeighborList& neighbors) {
   }
   stale = false;
   changed.clear();
-  for (const std::uint32_t i : index)
-    if (moving[i] == 0)
-      changed.push_back(i);
-  std::erase_if(index, [this](std::uint32_t i) { return moving[i] == 0; });
+  std::erase_if(index, [this](std::uint32_t i) {
+    const bool stopped = moving[i] == 0;
+    if (stopped)
+      changed.push_back(i);  // erase_if tests each element once, in order
+    return stopped;
+  });
   std::sort(added.begin(), added.end());
   changed.insert(changed.end(), added.begin(), added.end());
   const std::size_t old_size = index.size();
