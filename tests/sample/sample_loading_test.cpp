@@ -78,7 +78,7 @@ region = { type = "cylinder", radius_m = 0.0035, z_min_m = 0.0, z_max_m = 0.006 
 )"),
                                                  "prep.toml", dir);
   Simulation sim = build_simulation(scenario);
-  sim.run_until(0.01);
+  sim.run_until(0.05);  // fallen 6 mm: settled, its spheres touching
   Written out;
   out.checkpoint = dir / "bed.ckpt";
   out.snapshot = sim.snapshot();
@@ -194,6 +194,22 @@ TEST(SampleLoading, ThermalPropertiesMayDifferMechanicsMayNot) {
   text.replace(text.find("friction = 0.48"), 15, "friction = 0.30");
   EXPECT_THROW(simulation_from_sample(load_scenario_string(text, "run.toml", dir)),
                CheckpointError);
+}
+
+// A sample is shared by cases of other k (the cache key leaves k out), so a
+// run's first heat interval must be its own, not the preparing case's: the
+// one a simulation of the same particles under this scenario starts with.
+TEST(SampleLoading, TheFirstHeatIntervalIsTheRunsOwn) {
+  const fs::path dir = scratch("heat_interval");
+  const Written written = write_small_sample(dir);
+  const Scenario scenario = load_scenario_string(
+      scenario_text("conductivity_w_mk = 2.0e4\n", kWalls, kFrom), "run.toml", dir);
+  const Simulation sim = simulation_from_sample(scenario);
+  const Simulation own(sim.materials(), sim.particles(), sim.walls(), simulation_config(scenario));
+  EXPECT_EQ(sim.thermal_every(), own.thermal_every());
+  // The sample's interval (its own default k) is another: else this test
+  // could not tell the two apart.
+  EXPECT_NE(sim.thermal_every(), written.snapshot.heat.thermal_every);
 }
 
 TEST(SampleLoading, MissingParticleTableIsAnError) {

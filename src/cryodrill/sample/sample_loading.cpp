@@ -110,6 +110,10 @@ Simulation simulation_from_sample(const Scenario& scenario) {
   snapshot.counters.time_s = 0.0;
   snapshot.counters.step_count = 0;
   snapshot.heat.wall_heat_j = 0.0;
+  // The first heat interval is this run's, as the constructor derived it from
+  // this scenario's k and c: the sample's is that of whichever case prepared
+  // it, and cases with other k share one sample.
+  snapshot.heat.thermal_every = sim.thermal_every();
   sim.restore(std::move(snapshot));
   return sim;
 }
