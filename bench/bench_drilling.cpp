@@ -28,8 +28,8 @@
 // `name key=value ...`, so that a script can grep it:
 //   run threads=2 steps=2000 wall_s=... particle_steps_per_s=...
 //   stages threads=2 kick_drift_pct=... mesh_pct=... other_pct=... tool_rod_pct=...
-//   slabs count=... pairs=... per_slab=...        (after the first thread count's steps)
-//   slab_speedup threads=16 pair_pass=... efficiency=...
+//   blocks axes=3 count=... with_work=... pairs=...   (after the first thread count's steps)
+//   block_speedup axes=3 threads=16 pair_pass=... efficiency=...
 // (the rod's step is outside the engine's stages: tool_rod is a part of other).
 #include <fmt/format.h>
 #include <omp.h>
@@ -49,6 +49,7 @@
 #include "bench_common.hpp"
 #include "cryodrill/drilling/drilling_scenario.hpp"
 #include "cryodrill/driver/run.hpp"
+#include "cryodrill/neighbors/neighbor_list.hpp"
 #include "cryodrill/sample/sample_cache.hpp"
 #include "cryodrill/scenario/demo_scenario.hpp"
 #include "cryodrill/scenario/scenario_loader.hpp"
@@ -129,51 +130,59 @@ struct TimedRun {
   std::uint64_t hash = 0;
 };
 
-// How long one phase of the pair pass lasts on `threads` threads: its slabs,
+// How long one phase of the pair pass lasts on `threads` threads: its shares,
 // in order, each to whichever thread is free first (schedule(dynamic, 1)),
 // until the busiest is done.
-double phase_span(std::span<const double> slab_work, int threads) {
+double phase_span(std::span<const double> share_work, int threads) {
   std::vector<double> busy_until(static_cast<std::size_t>(threads), 0.0);
-  for (const double w : slab_work)
+  for (const double w : share_work)
     *std::min_element(busy_until.begin(), busy_until.end()) += w;
   return *std::max_element(busy_until.begin(), busy_until.end());
 }
 
-// The pair pass's work per slab (the pairs it evaluates) and the speedup
-// the even/odd slab scheme leaves it at T threads: all even slabs, then all
-// odd ones, each phase as long as its busiest thread (phase_span). The
-// per-particle stages split evenly and are not modelled.
-void print_slab_work(const Simulation& sim) {
-  const NeighborList& list = sim.neighbors();
+// The pair pass's work per block (the pairs it evaluates: those with a
+// moving particle) and the speedup the colours leave it at T threads: each
+// colour's blocks in shares (NeighborList::share_size), each share to
+// whichever thread is free first, colour after colour, each colour as long as
+// its busiest thread (phase_span). For lists of the run's particles cut
+// along 1 (slabs), 2 and 3 axes (the run's own). The per-particle stages
+// split evenly and are not modelled.
+void print_block_work(const Simulation& sim) {
   std::vector<std::uint8_t> moving(sim.particles().size());
   for (std::size_t i = 0; i < moving.size(); ++i)
     moving[i] = sim.is_active(i) ? 1 : 0;
-  std::vector<double> work;  // the even slabs in order, then the odd ones
-  double pairs = 0.0;
-  const auto count = [&](std::uint32_t, std::uint32_t, std::uint32_t) { pairs += 1.0; };
-  const auto end_slab = [&] {
-    work.push_back(pairs);
-    pairs = 0.0;
-  };
-  list.for_each_selected_pair(moving, count, end_slab);  // serial: outside a parallel region
-  if (work.empty())
-    list.for_each_pair(count, end_slab);  // no selection: every pair
-  const std::size_t even = (work.size() + 1) / 2;
-  const std::span<const double> phases[2] = {std::span(work).first(even),
-                                             std::span(work).subspan(even)};
-  double total = 0.0;
-  for (const double w : work)
-    total += w;
-  std::string per_slab;
-  for (std::size_t s = 0; s < work.size(); ++s)  // back in slab order
-    per_slab +=
-        fmt::format("{}{:.0f}", s == 0 ? "" : ",", s % 2 == 0 ? work[s / 2] : work[even + s / 2]);
-  fmt::print("slabs count={} pairs={:.0f} per_slab={}\n", work.size(), total, per_slab);
-  for (const int threads : {2, 4, 8, 16, 32}) {
-    const double span = phase_span(phases[0], threads) + phase_span(phases[1], threads);
-    const double speedup = span > 0.0 ? total / span : 1.0;
-    fmt::print("slab_speedup threads={} pair_pass={:.2f} efficiency={:.2f}\n", threads, speedup,
-               speedup / threads);
+  for (const int axes : {1, 2, 3}) {
+    NeighborList list;
+    list.set_block_axes(axes);
+    list.build(sim.particles(), sim.skin());
+    list.select(moving);
+    std::vector<double> work(static_cast<std::size_t>(list.block_count()), 0.0);
+    list.for_each_selected_pair(moving, [&](std::uint32_t i, std::uint32_t, std::uint32_t) {
+      work[list.block_of(i)] += 1.0;  // a pair is in the block of its row's particle
+    });                               // serial: outside a parallel region
+    double total = 0.0;
+    std::size_t with_work = 0;
+    for (const double w : work) {
+      total += w;
+      with_work += w > 0.0 ? 1 : 0;
+    }
+    fmt::print("blocks axes={} count={} with_work={} pairs={:.0f}\n", axes, list.block_count(),
+               with_work, total);
+    for (const int threads : {2, 4, 8, 16, 32}) {
+      double span = 0.0;
+      for (int colour = 0; colour < NeighborList::kColours; ++colour) {
+        const std::span<const std::uint32_t> blocks = list.selected_colour_blocks(colour);
+        const int count = static_cast<int>(blocks.size());
+        const int chunk = NeighborList::share_size(count, threads);
+        std::vector<double> share_work((count + chunk - 1) / chunk, 0.0);
+        for (int k = 0; k < count; ++k)
+          share_work[k / chunk] += work[blocks[k]];
+        span += phase_span(share_work, threads);
+      }
+      const double speedup = span > 0.0 ? total / span : 1.0;
+      fmt::print("block_speedup axes={} threads={} pair_pass={:.2f} efficiency={:.2f}\n", axes,
+                 threads, speedup, speedup / threads);
+    }
   }
 }
 
@@ -227,7 +236,7 @@ TimedRun time_steps(const Scenario& scenario, const std::vector<Scenario>& field
   fmt::print("{} tool_rod_pct={:.1f}\n", stages, 100.0 * rod_s / wall_s);
   fmt::print("hash threads={} state_hash={:016x}\n", threads, timed.hash);
   if (threads == options.threads_list.front())
-    print_slab_work(sim);
+    print_block_work(sim);
   std::fflush(stdout);
   return timed;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <set>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -52,20 +53,89 @@ TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
   const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
   const ParticleStore p = mixed_bed(materials);
   const double skin = 0.2e-3;
-  NeighborList list;
-  list.build(p, skin);
-
   const std::set<std::pair<std::uint32_t, std::uint32_t>> expected = pairs_within(p, skin);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   std::size_t mixed = 0;
   for (const auto& [i, j] : expected)
     mixed += p.radius[i] != p.radius[j];
-  list.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t) {
-    EXPECT_TRUE(listed.insert({std::min(i, j), std::max(i, j)}).second) << "listed twice";
-  });
   ASSERT_GT(mixed, 20u);  // the test covers small-large pairs
-  EXPECT_GT(list.slab_count(), 2);
-  EXPECT_EQ(listed, expected);
+  // The same pairs however many axes are cut into blocks.
+  for (const int axes : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(axes) + " block axes");
+    NeighborList list;
+    list.set_block_axes(axes);
+    list.build(p, skin);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    list.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t) {
+      EXPECT_TRUE(listed.insert({std::min(i, j), std::max(i, j)}).second) << "listed twice";
+    });
+    EXPECT_GT(list.block_count(), 2);
+    EXPECT_EQ(listed, expected);
+  }
+}
+
+// The blocks' safety: a pass runs the blocks of one colour at the same time,
+// so no particle may be written (be either particle of a visited pair) from
+// two blocks of one colour; the colours come one after the other, and a
+// thread's share (what it visits between two end_block calls) lies in one
+// colour. Checked on both passes, all pairs and a selection, for slabs and
+// for blocks in two and three axes.
+TEST(NeighborList, NoTwoBlocksOfOneColourShareAParticle) {
+  const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
+  const ParticleStore p = mixed_bed(materials);
+  std::vector<std::uint8_t> flagged(p.size());
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    flagged[i] = p.position[i].z > 0.008 && p.position[i].x > -0.005 ? 1 : 0;
+  for (const int axes : {1, 2, 3}) {
+    SCOPED_TRACE(std::to_string(axes) + " block axes");
+    NeighborList list;
+    list.set_block_axes(axes);
+    list.build(p, 0.2e-3);
+    list.select(flagged);
+    for (const bool selected : {false, true}) {
+      SCOPED_TRACE(selected ? "selected pairs" : "all pairs");
+      std::vector<int> colour_of(static_cast<std::size_t>(list.block_count()), -1);
+      for (int colour = 0; colour < NeighborList::kColours; ++colour)
+        for (const std::uint32_t b :
+             selected ? list.selected_colour_blocks(colour) : list.colour_blocks(colour))
+          colour_of[b] = colour;
+      std::vector<std::int64_t> writer(p.size(), -1);  // the block that wrote it, this colour
+      int colour = -1, share_colour = -1;
+      std::size_t pairs = 0, clashes = 0, out_of_order = 0, mixed_shares = 0;
+      std::set<int> colours;
+      auto touch = [&](std::uint32_t i, std::uint32_t block) {
+        if (writer[i] >= 0 && writer[i] != block && colour_of[writer[i]] == colour)
+          ++clashes;
+        writer[i] = block;
+      };
+      auto pair = [&](std::uint32_t i, std::uint32_t j, std::uint32_t) {
+        const std::uint32_t block = list.block_of(i);  // the row's particle owns the pair
+        ASSERT_GE(colour_of[block], 0) << "a block the pass does not list";
+        out_of_order += colour_of[block] < colour ? 1 : 0;
+        colour = colour_of[block];
+        mixed_shares += share_colour >= 0 && share_colour != colour ? 1 : 0;
+        share_colour = colour;
+        colours.insert(colour);
+        touch(i, block);
+        touch(j, block);
+        ++pairs;
+      };
+      auto end_block = [&] { share_colour = -1; };
+      if (selected)
+        list.for_each_selected_pair(flagged, pair, end_block);
+      else
+        list.for_each_pair(pair, end_block);
+      EXPECT_EQ(pairs, selected ? list.selected_pair_count() : list.pair_count());
+      EXPECT_EQ(clashes, 0u);
+      EXPECT_EQ(out_of_order, 0u);
+      EXPECT_EQ(mixed_shares, 0u);
+      // Not vacuous: one axis has the two slab colours, three axes many.
+      if (axes == 1) {
+        EXPECT_EQ(colours.size(), 2u);
+      } else if (axes == 3) {
+        EXPECT_GE(colours.size(), 12u);
+      }
+    }
+  }
 }
 
 TEST(NeighborList, RebuildAfterAFewMovedIsTheFullBuildRowForRow) {
@@ -102,8 +172,9 @@ TEST(NeighborList, RebuildAfterAFewMovedIsTheFullBuildRowForRow) {
   const NeighborList::Snapshot a = kept.snapshot(), b = fresh.snapshot();
   EXPECT_EQ(a.row_start, b.row_start);
   EXPECT_EQ(a.partner, b.partner);
-  EXPECT_EQ(a.slab_start, b.slab_start);
-  EXPECT_EQ(a.slab_particles, b.slab_particles);
+  EXPECT_EQ(a.block_start, b.block_start);
+  EXPECT_EQ(a.block_particles, b.block_particles);
+  EXPECT_EQ(a.block_dims, b.block_dims);
   std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
   kept.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
     listed.insert({std::min(i, j), std::max(i, j)});

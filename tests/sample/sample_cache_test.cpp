@@ -28,10 +28,11 @@ TEST(SampleCache, KeyFollowsWhatShapesThePacking) {
                  "simulation.rayleigh_fraction=0.3", "sample.ice_wt_pct=5.0",
                  "sample.zone.0.ice_wt_pct=4.0", "simulation.thermal_fraction=0.1"})),
             key);
-  // Shaping: the container, a zone, the shear modulus, the friction, the step.
+  // Shaping: the container, a zone, the shear modulus, the friction, the
+  // step, and the blocks (the order of the sums: other bits).
   for (const char* change : {"sample.height_m=0.12", "sample.zone.0.diameter_m=0.0012",
                              "material.0.shear_modulus_pa=5.0e7", "interaction.0.friction=0.3",
-                             "sample.rayleigh_fraction=0.3"})
+                             "sample.rayleigh_fraction=0.3", "simulation.block_axes=3"})
     EXPECT_NE(sample_preparation_hash(paper_case({change})), key) << change;
   // The preparation's step is the same sample whichever key gives it: the
   // paper case ([simulation] 0.4, [sample] 0.2) shares the sample of a

@@ -139,6 +139,7 @@ void expect_same_settings(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.simulation.thermal_every, b.simulation.thermal_every);
   EXPECT_EQ(a.simulation.thermal_fraction, b.simulation.thermal_fraction);
   EXPECT_EQ(a.simulation.neighbor_skin_m, b.simulation.neighbor_skin_m);
+  EXPECT_EQ(a.simulation.block_axes, b.simulation.block_axes);
   EXPECT_EQ(a.simulation.threads, b.simulation.threads);
   EXPECT_EQ(a.output.timeseries_every_s, b.output.timeseries_every_s);
   EXPECT_EQ(a.output.snapshot_every_s, b.output.snapshot_every_s);
@@ -446,6 +447,10 @@ TEST(ScenarioLoader, OutOfRangeValuesAreRejected) {
                        "simulation.thermal_every: must be >= 0"));
   EXPECT_TRUE(contains(error_of("[simulation]\nthermal_fraction = 1.5\n" + std::string(kMinimal)),
                        "test.toml:2: simulation.thermal_fraction: must be in (0, 1] (got 1.5)"));
+  EXPECT_TRUE(contains(error_of("[simulation]\nblock_axes = 4\n" + std::string(kMinimal)),
+                       "test.toml:2: simulation.block_axes"));
+  EXPECT_TRUE(contains(error_of("[simulation]\nblock_axes = 0\n" + std::string(kMinimal)),
+                       "test.toml:2: simulation.block_axes"));
   EXPECT_TRUE(contains(error_of("[simulation]\nduration_s = inf\n" + std::string(kMinimal)),
                        "simulation.duration_s: must be a finite number"));
   // Accepted by the loader once, then refused inside the engine with no key.
@@ -795,6 +800,20 @@ TEST(ScenarioResolved, TheThermalFractionIsWrittenOnlyWhereItIsSet) {
   EXPECT_TRUE(contains(resolved, "thermal_fraction = 0.1\n")) << resolved;
   expect_same_settings(coarse, load(resolved));
   EXPECT_NE(hashed_toml(coarse), hashed_toml(plain));
+}
+
+TEST(ScenarioResolved, TheBlockAxesAreWrittenOnlyWhereSet) {
+  // At the default (slabs) the key is not written: the hashes of scenarios,
+  // samples and checkpoints made before it existed stand.
+  const Scenario plain = load(kMinimal);
+  EXPECT_EQ(plain.simulation.block_axes, 1);
+  EXPECT_FALSE(contains(resolved_toml(plain), "block_axes"));
+  const Scenario blocks = load(kMinimal, {"simulation.block_axes=3"});
+  EXPECT_EQ(blocks.simulation.block_axes, 3);
+  const std::string resolved = resolved_toml(blocks);
+  EXPECT_TRUE(contains(resolved, "block_axes = 3\n")) << resolved;
+  expect_same_settings(blocks, load(resolved));
+  EXPECT_NE(hashed_toml(blocks), hashed_toml(plain));
 }
 
 TEST(ScenarioResolved, TheConductionModulusIsWrittenOnlyWhereItIsGiven) {

@@ -48,6 +48,13 @@ void store(std::string& bytes, std::size_t offset, T value) {
   std::memcpy(bytes.data() + offset, &value, sizeof(T));
 }
 
+template <class T>
+T load(const std::string& bytes, std::size_t offset) {
+  T value;
+  std::memcpy(&value, bytes.data() + offset, sizeof(T));
+  return value;
+}
+
 // Makes the trailer (checksum, length) agree with edited bytes again, so that a
 // test reaches the check behind the checksum. FNV-1a 64 is settings_hash().
 void reseal(std::string& bytes) {
@@ -195,8 +202,9 @@ TEST_F(CheckpointTest, EveryFieldSurvivesWriteAndRead) {
   ASSERT_GT(na.partner.size(), 0u);
   EXPECT_EQ(nb.row_start, na.row_start);
   EXPECT_EQ(nb.partner, na.partner);
-  EXPECT_EQ(nb.slab_start, na.slab_start);
-  EXPECT_EQ(nb.slab_particles, na.slab_particles);
+  EXPECT_EQ(nb.block_start, na.block_start);
+  EXPECT_EQ(nb.block_particles, na.block_particles);
+  EXPECT_EQ(nb.block_dims, na.block_dims);
   EXPECT_EQ(nb.position_at_build, na.position_at_build);
   EXPECT_EQ(nb.tangential, na.tangential);
   EXPECT_EQ(nb.contact_radius, na.contact_radius);
@@ -277,7 +285,7 @@ TEST_F(CheckpointTest, WrongVersionIsRefused) {
   // An intact file of another version.
   reseal(bytes);
   write_bytes(path, bytes);
-  EXPECT_TRUE(contains(error_for(path), "version 7, this build reads versions 5 to 6"));
+  EXPECT_TRUE(contains(error_for(path), "version 8, this build reads versions 5 to 7"));
 }
 
 // Versions 1 to 4 held each contact's conductance where version 5 holds its
@@ -292,38 +300,69 @@ TEST_F(CheckpointTest, AnOlderVersionIsRefusedWithWhatToDo) {
     write_bytes(path, bytes);
     const std::string error = error_for(path);
     EXPECT_TRUE(
-        contains(error, fmt::format("version {}, this build reads versions 5 to 6", version)))
+        contains(error, fmt::format("version {}, this build reads versions 5 to 7", version)))
         << error;
     EXPECT_TRUE(contains(error, "continue the run with that build")) << error;
   }
 }
 
-// Version 6 added the further thermal fields after the sleeping state: a
-// version 5 file (the runs and cached samples of builds e58715a to b6a45b7)
-// still loads, as having none. It is made here from a version 6 file without
-// fields and without driver state by taking out its field count, the 8 zero
-// bytes before the driver state's length and the trailer.
-TEST_F(CheckpointTest, AVersion5FileLoadsWithoutFields) {
-  const fs::path path = write_small("v6.ckpt");
+// Version 6 added the further thermal fields after the sleeping state, and
+// version 7 the neighbour list's block grid after them. An older file (the
+// runs and cached samples of builds e58715a to b6a45b7 wrote version 5, those
+// to 6f2a031 version 6) still loads: as having no fields, and with its blocks
+// the slabs they were, (count, 1, 1). They are made here from a version 7
+// file without fields and without driver state whose list is cut into slabs
+// (one block axis), by taking out its grid, then its field count.
+TEST_F(CheckpointTest, OlderVersionsLoadWithoutFieldsAndWithSlabs) {
+  Simulation sim = make_small();
+  for (int s = 0; s < 20; ++s)
+    sim.step();
+  SimulationSnapshot slabbed = sim.snapshot();
+  NeighborList slabs;
+  slabs.set_block_axes(1);
+  slabs.build(sim.particles(), sim.skin());
+  slabbed.neighbors = slabs.snapshot();
+  const fs::path path = dir_ / "v7.ckpt";
+  write_checkpoint(path, {kCheckpointVersion, 0, "small"}, slabbed);
   std::string bytes = read_bytes(path);
-  const std::size_t count_at = bytes.size() - 16 - 8 - 8;
-  ASSERT_EQ(bytes.substr(count_at, 16), std::string(16, '\0')) << "no fields, no driver state";
-  bytes.erase(count_at, 8);
-  store<std::uint32_t>(bytes, 16, 5);             // version
-  store<std::uint64_t>(bytes, 28, bytes.size());  // the header's file length
-  reseal(bytes);
-  const fs::path old = dir_ / "v5.ckpt";
-  write_bytes(old, bytes);
+  const std::size_t grid_at = bytes.size() - 16 - 8 - 12;
+  const auto& dims = slabbed.neighbors.block_dims;
+  ASSERT_GT(dims[0], 1u);
+  ASSERT_EQ(dims[1] * dims[2], 1u);
+  ASSERT_EQ(load<std::uint32_t>(bytes, grid_at), dims[0]);
+  ASSERT_EQ(bytes.substr(grid_at - 8, 8), std::string(8, '\0')) << "no fields";
+  ASSERT_EQ(bytes.substr(grid_at + 12, 8), std::string(8, '\0')) << "no driver state";
+  for (const std::uint32_t version : {6u, 5u}) {
+    SCOPED_TRACE("version " + std::to_string(version));
+    bytes.erase(version == 6 ? grid_at : grid_at - 8, version == 6 ? 12 : 8);
+    store<std::uint32_t>(bytes, 16, version);
+    store<std::uint64_t>(bytes, 28, bytes.size());  // the header's file length
+    reseal(bytes);
+    const fs::path old = dir_ / fmt::format("v{}.ckpt", version);
+    write_bytes(old, bytes);
 
-  CheckpointHeader header;
-  const SimulationSnapshot read = read_checkpoint(old, 0, &header);
-  EXPECT_EQ(header.version, 5u);
-  EXPECT_TRUE(read.fields.empty());
-  // Written again, it is the version 6 file byte for byte.
-  const fs::path again = dir_ / "again.ckpt";
-  header.version = kCheckpointVersion;
-  write_checkpoint(again, header, read);
-  EXPECT_EQ(read_bytes(again), read_bytes(path));
+    CheckpointHeader header;
+    const SimulationSnapshot read = read_checkpoint(old, 0, &header);
+    EXPECT_EQ(header.version, version);
+    EXPECT_TRUE(read.fields.empty());
+    EXPECT_EQ(read.neighbors.block_dims, dims);
+    // Written again, it is the version 7 file byte for byte.
+    const fs::path again = dir_ / "again.ckpt";
+    header.version = kCheckpointVersion;
+    write_checkpoint(again, header, read);
+    EXPECT_EQ(read_bytes(again), read_bytes(path));
+  }
+}
+
+// A block grid that does not give the list's block count is damage.
+TEST_F(CheckpointTest, ABlockGridOfAnotherCountIsDamage) {
+  const fs::path path = write_small("grid.ckpt");
+  std::string bytes = read_bytes(path);
+  const std::size_t grid_at = bytes.size() - 16 - 8 - 12;
+  store<std::uint32_t>(bytes, grid_at, load<std::uint32_t>(bytes, grid_at) + 1);
+  reseal(bytes);
+  write_bytes(path, bytes);
+  EXPECT_TRUE(contains(error_for(path), "block grid")) << error_for(path);
 }
 
 TEST_F(CheckpointTest, DriverStateRoundTrips) {

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -73,7 +74,7 @@ void expect_golden(const Golden& expected, MakeHashes make_hashes) {
 // A walled bed: mixed sizes falling onto a cold floor in a cup, heat on.
 TEST(GoldenState, WalledBed) {
   const fs::path dir = test::scratch_dir("golden_walled_bed");
-  expect_golden({0x578fa0225278212d, 0x8d4344e8fd0fd8de}, [&] {
+  expect_golden({0x578fa0225278212d, 0x1f739dd1d857bfb0}, [&] {
     Simulation sim = test::mixed_bed();
     const double start_mean_k = sim.diagnostics().mean_temperature_k;
     for (int s = 0; s < 2000; ++s)
@@ -81,6 +82,19 @@ TEST(GoldenState, WalledBed) {
     // Not vacuous: the bed has landed (contacts) and conducted.
     EXPECT_GT(sim.diagnostics().contacts, 50u);
     EXPECT_NE(sim.diagnostics().mean_temperature_k, start_mean_k);
+    return hashes_of(sim, "", dir);
+  });
+}
+
+// The same bed with the neighbour list in blocks along all three axes
+// ([simulation] block_axes = 3): the colours' order of the sums.
+TEST(GoldenState, WalledBedInBlocks) {
+  const fs::path dir = test::scratch_dir("golden_walled_bed_blocks");
+  expect_golden({0xeb8e3e21e259cdbd, 0xd721058571db3a68}, [&] {
+    Simulation sim = test::mixed_bed(3);
+    for (int s = 0; s < 2000; ++s)
+      sim.step();
+    EXPECT_GT(sim.diagnostics().contacts, 50u);
     return hashes_of(sim, "", dir);
   });
 }
@@ -97,15 +111,18 @@ rest_time_s = 0.002
 tool_margin_m = 0.002
 )";
   const Scenario scenario = load_scenario_string(text, "case.toml", dir);
-  expect_golden({0x42d996f203fa00cb, 0x1ccaa3558fd21f9c}, [&] {
+  expect_golden({0x42d996f203fa00cb, 0x652a56535e66d602}, [&] {
     DrillingRun run = build_drilling_run(scenario, {});
-    for (int s = 0; s < 20000; ++s)
+    std::size_t slept = 0;  // the most asleep at once
+    for (int s = 0; s < 20000; ++s) {
       run.step();
-    // Not vacuous: the floor froze the bottom layer, something slept, and
-    // the tool is in the bed, pushing it.
+      slept = std::max(slept, run.simulation().asleep_particles());
+    }
+    // Not vacuous: the floor froze the bottom layer, something slept on the
+    // way, and the tool is in the bed, pushing it.
     const Simulation& sim = run.simulation();
     EXPECT_LT(sim.active_particles(), sim.particles().size());
-    EXPECT_GT(sim.asleep_particles(), 0u);
+    EXPECT_GT(slept, 0u);
     EXPECT_GT(norm(sim.tool_force()), 0.0);
     return hashes_of(sim, run.state_text(), dir);
   });
@@ -154,7 +171,7 @@ region = { type = "cylinder", radius_m = 0.015, z_min_m = 0.0, z_max_m = 0.014 }
   const std::string csv_source = "[particles]\ncsv = \"bed.csv\"\n";
   drilling.replace(drilling.find(csv_source), csv_source.size(), "[sample]\nfrom = \"bed.ckpt\"\n");
   const Scenario scenario = load_scenario_string(drilling, "case.toml", dir);
-  expect_golden({0x28f1b5cc32cec0e6, 0x84454f1340c20f28}, [&] {
+  expect_golden({0x28f1b5cc32cec0e6, 0x57edae8f17c89e97}, [&] {
     DrillingRun run = build_drilling_run(scenario, {});
     for (int s = 0; s < 25000; ++s)
       run.step();

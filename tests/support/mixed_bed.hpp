@@ -9,7 +9,8 @@
 
 namespace cryodrill::test {
 
-inline Simulation mixed_bed() {
+// `block_axes`: SimulationConfig::block_axes (1: slabs).
+inline Simulation mixed_bed(int block_axes = 1) {
   MaterialTable materials = soil_and_steel({0.48, 0.5, 0.1});
   ParticleStore p;
   RegionSettings region;
@@ -31,6 +32,7 @@ inline Simulation mixed_bed() {
   cup.material = 1;
   SimulationConfig config;
   config.thermal_every = 7;
+  config.block_axes = block_axes;
   return Simulation(std::move(materials), std::move(p), {floor_wall(1, 80.0), cup}, config);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "cryodrill/parallel.hpp"
 #include "cryodrill/particles/particle_store.hpp"
@@ -18,6 +19,10 @@ constexpr std::size_t kChunk = 256;
 // 3 wt% paper case at 44 mm (docs/speed.md): the incremental build is 27 %
 // cheaper at 62 % moved, 12-14 % at 77 %, and as dear at 91 %.
 constexpr double kIncrementalMaxShare = 0.85;
+// The most rows a build cuts along the longest axis, and the most columns
+// (second axis) or layers (third axis) it cuts each row into.
+constexpr int kMaxRows = 512;
+constexpr int kMaxColumns = 64;
 
 double coordinate(const Vec3& v, int axis) {
   return axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
@@ -149,12 +154,23 @@ std::uint32_t NeighborList::selected_in_row(std::uint32_t i,
   return pairs;
 }
 
-void NeighborList::list_selected_rows(int s) {
-  std::vector<std::uint32_t>& rows = selected_rows_[s];
+void NeighborList::list_selected_rows(int b) {
+  std::vector<std::uint32_t>& rows = selected_rows_[b];
   rows.clear();
-  for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k)
-    if (const std::uint32_t i = slab_particles_[k]; row_selected_[i] > 0)
+  for (std::uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k)
+    if (const std::uint32_t i = block_particles_[k]; row_selected_[i] > 0)
       rows.push_back(i);
+}
+
+void NeighborList::list_selected_blocks() {
+  selected_blocks_.clear();
+  selected_colour_start_[0] = 0;
+  for (int colour = 0; colour < kColours; ++colour) {
+    for (const std::uint32_t b : colour_blocks(colour))
+      if (!selected_rows_[b].empty())
+        selected_blocks_.push_back(b);
+    selected_colour_start_[colour + 1] = static_cast<std::uint32_t>(selected_blocks_.size());
+  }
 }
 
 void NeighborList::select(std::span<const std::uint8_t> flagged) {
@@ -165,9 +181,10 @@ void NeighborList::select(std::span<const std::uint8_t> flagged) {
     row_selected_[i] = selected_in_row(i, flagged);
     selected_pairs_ += row_selected_[i];
   }
-  selected_rows_.resize(std::max(slab_count(), 0));
-  for (int s = 0; s < slab_count(); ++s)
-    list_selected_rows(s);
+  selected_rows_.resize(std::max(block_count(), 0));
+  for (int b = 0; b < block_count(); ++b)
+    list_selected_rows(b);
+  list_selected_blocks();
 }
 
 void NeighborList::update_selection(std::span<const std::uint8_t> flagged,
@@ -199,17 +216,48 @@ void NeighborList::update_selection(std::span<const std::uint8_t> flagged,
   }
   std::sort(recount_rows_.begin(), recount_rows_.end());
   recount_rows_.erase(std::unique(recount_rows_.begin(), recount_rows_.end()), recount_rows_.end());
-  slab_to_list_.assign(slab_count(), 0);
+  block_to_list_.assign(block_count(), 0);
+  bool relisted = false;
   for (const std::uint32_t i : recount_rows_) {
     const std::uint32_t pairs = selected_in_row(i, flagged);
-    if ((pairs > 0) != (row_selected_[i] > 0))
-      slab_to_list_[slab_of_[i]] = 1;
+    if ((pairs > 0) != (row_selected_[i] > 0)) {
+      block_to_list_[block_of_[i]] = 1;
+      relisted = true;
+    }
     selected_pairs_ = selected_pairs_ - row_selected_[i] + pairs;
     row_selected_[i] = pairs;
   }
-  for (int s = 0; s < slab_count(); ++s)
-    if (slab_to_list_[s] != 0)
-      list_selected_rows(s);
+  for (int b = 0; b < block_count(); ++b)
+    if (block_to_list_[b] != 0)
+      list_selected_rows(b);
+  if (relisted)
+    list_selected_blocks();
+}
+
+void NeighborList::set_block_axes(int axes) {
+  if (axes < 1 || axes > 3)
+    throw std::invalid_argument("block axes must be 1, 2 or 3");
+  block_axes_ = axes;
+}
+
+int NeighborList::colour_of(std::uint32_t b) const {
+  const std::uint32_t row = b / (block_dims_[1] * block_dims_[2]);
+  const std::uint32_t column = (b / block_dims_[2]) % block_dims_[1];
+  const std::uint32_t layer = b % block_dims_[2];
+  return static_cast<int>((row % 2) * 9 + (column % 3) * 3 + layer % 3);
+}
+
+void NeighborList::derive_colours() {
+  colour_start_.fill(0);
+  for (int b = 0; b < block_count(); ++b)
+    if (block_start_[b + 1] > block_start_[b])
+      ++colour_start_[colour_of(b) + 1];
+  std::partial_sum(colour_start_.begin(), colour_start_.end(), colour_start_.begin());
+  colour_blocks_.resize(colour_start_[kColours]);
+  std::array<std::uint32_t, kColours + 1> fill = colour_start_;
+  for (int b = 0; b < block_count(); ++b)
+    if (block_start_[b + 1] > block_start_[b])
+      colour_blocks_[fill[colour_of(b)]++] = static_cast<std::uint32_t>(b);
 }
 
 void NeighborList::build(const ParticleStore& particles, double skin_m,
@@ -240,18 +288,22 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   std::vector<double> old_contact_radius = std::move(contact_radius);
   row_start_.assign(n + 1, 0);
   partner_.clear();
-  slab_start_.assign(1, 0);
-  slab_particles_.clear();
-  slab_of_.clear();
+  block_start_.assign(1, 0);
+  block_particles_.clear();
+  block_dims_ = {0, 1, 1};
+  block_of_.clear();
   tangential.clear();
   contact_radius.clear();
   clear_selection();
+  derive_colours();
   if (n == 0)
     return;
 
-  // Slabs along the longest axis of the bounding box, cut at particle
-  // coordinates so each slab holds about the same number of particles and
-  // is at least one cutoff wide.
+  // Rows along the longest axis of the bounding box, cut at particle
+  // coordinates so each row holds about the same number of particles and
+  // is at least one cutoff wide; then each row cut into equal columns along
+  // the second axis and each column into equal layers along the third, each
+  // at least one cutoff wide (as many axes as block_axes_).
   const double max_radius = *std::max_element(particles.radius.begin(), particles.radius.end());
   const double cutoff = 2.0 * max_radius + skin_;
   Vec3 lo = particles.position[0], hi = lo;
@@ -260,8 +312,11 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   const Vec3 extent = hi - lo;
-  const int axis =
-      (extent.x >= extent.y && extent.x >= extent.z) ? 0 : (extent.y >= extent.z ? 1 : 2);
+  // The axes by extent, longest first (ties: x, then y, then z).
+  std::array<int, 3> axes{0, 1, 2};
+  std::stable_sort(axes.begin(), axes.end(),
+                   [&](int a, int b) { return coordinate(extent, a) > coordinate(extent, b); });
+  const int axis = axes[0];
   // Particles by coordinate along the axis. After an incremental build's
   // few moves, the old order of the unmoved ones still holds: the moved ones
   // are sorted on their own and merged in, which gives the same order as a
@@ -292,40 +347,62 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
     std::sort(by_coordinate.begin(), by_coordinate.end(), before);
   }
   sort_axis_ = axis;
-  const int wanted_slabs = std::clamp(static_cast<int>(coordinate(extent, axis) / cutoff), 1, 512);
-  const std::size_t per_slab = (n + wanted_slabs - 1) / wanted_slabs;
-  std::vector<std::uint32_t>& slab_of = slab_of_;
-  slab_of.resize(n);
-  int slab = 0;
-  double slab_begin = coordinate(particles.position[by_coordinate[0]], axis);
-  std::size_t in_slab = 0;
+  const int wanted_rows =
+      std::clamp(static_cast<int>(coordinate(extent, axis) / cutoff), 1, kMaxRows);
+  const std::size_t per_row = (n + wanted_rows - 1) / wanted_rows;
+  std::vector<std::uint32_t>& block_of = block_of_;
+  block_of.resize(n);
+  int row = 0;
+  double row_begin = coordinate(particles.position[by_coordinate[0]], axis);
+  std::size_t in_row = 0;
   for (std::uint32_t i : by_coordinate) {
     const double c = coordinate(particles.position[i], axis);
-    if (in_slab >= per_slab && c - slab_begin >= cutoff) {
-      ++slab;
-      slab_begin = c;
-      in_slab = 0;
+    if (in_row >= per_row && c - row_begin >= cutoff) {
+      ++row;
+      row_begin = c;
+      in_row = 0;
     }
-    slab_of[i] = static_cast<std::uint32_t>(slab);
-    ++in_slab;
+    block_of[i] = static_cast<std::uint32_t>(row);
+    ++in_row;
   }
-  const int slabs = slab + 1;
-  slab_start_.assign(slabs + 1, 0);
+  block_dims_[0] = static_cast<std::uint32_t>(row + 1);
+  double width[3] = {0.0, 0.0, 0.0};  // of the columns (1) and the layers (2)
+  for (int d = 1; d < block_axes_; ++d) {
+    const double e = coordinate(extent, axes[d]);
+    block_dims_[d] =
+        static_cast<std::uint32_t>(std::clamp(static_cast<int>(e / cutoff), 1, kMaxColumns));
+    width[d] = e / block_dims_[d];
+  }
+  // Which column (d = 1) or layer (d = 2) a position is in.
+  auto cut = [&](const Vec3& x, int d) -> std::uint32_t {
+    if (block_dims_[d] == 1)
+      return 0;
+    const double c = std::floor((coordinate(x, axes[d]) - coordinate(lo, axes[d])) / width[d]);
+    return static_cast<std::uint32_t>(std::clamp(c, 0.0, block_dims_[d] - 1.0));
+  };
+  if (block_dims_[1] * block_dims_[2] > 1)
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Vec3& x = particles.position[i];
+      block_of[i] = (block_of[i] * block_dims_[1] + cut(x, 1)) * block_dims_[2] + cut(x, 2);
+    }
+  const std::uint32_t blocks = block_dims_[0] * block_dims_[1] * block_dims_[2];
+  block_start_.assign(blocks + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i)
-    ++slab_start_[slab_of[i] + 1];
-  std::partial_sum(slab_start_.begin(), slab_start_.end(), slab_start_.begin());
-  slab_particles_.resize(n);
+    ++block_start_[block_of[i] + 1];
+  std::partial_sum(block_start_.begin(), block_start_.end(), block_start_.begin());
+  block_particles_.resize(n);
   {
-    std::vector<std::uint32_t> fill(slab_start_.begin(), slab_start_.end() - 1);
+    std::vector<std::uint32_t> fill(block_start_.begin(), block_start_.end() - 1);
     for (std::uint32_t i = 0; i < n; ++i)
-      slab_particles_[fill[slab_of[i]]++] = i;
+      block_particles_[fill[block_of[i]]++] = i;
   }
+  derive_colours();
 
-  // Pair search: j joins i's row when it comes after i (in a later slab, or
-  // in the same slab with a larger index) and the gap is below the skin.
+  // Pair search: j joins i's row when it comes after i (in a later block, or
+  // in the same block with a larger index) and the gap is below the skin.
   const std::vector<LevelGrid> grids = build_level_grids(particles, skin_);
   auto owns = [&](std::uint32_t i, std::uint32_t j) {
-    return slab_of[i] < slab_of[j] || (slab_of[i] == slab_of[j] && i < j);
+    return block_of[i] < block_of[j] || (block_of[i] == block_of[j] && i < j);
   };
   // visit(j) for every other particle j whose gap to i is below the skin.
   auto for_each_near = [&](std::uint32_t i, auto&& visit) {
@@ -358,7 +435,7 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   if (incremental) {
     // The pairs as (first, second), per chunk: the old list's pairs of two
     // unmoved particles (which one is first is decided afresh, since the
-    // slabs are cut afresh), then the pairs around each moved particle (a
+    // blocks are cut afresh), then the pairs around each moved particle (a
     // pair of two moved ones from its first particle's search only). Every
     // pair is found once.
     const std::size_t old_chunks = (n + kChunk - 1) / kChunk;
@@ -465,15 +542,17 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
 }
 
 NeighborList::Snapshot NeighborList::snapshot() const {
-  return {row_start_, partner_,       slab_start_, slab_particles_, position_at_build_,
-          tangential, contact_radius, skin_,       build_count_};
+  return {row_start_,  partner_,           block_start_, block_particles_,
+          block_dims_, position_at_build_, tangential,   contact_radius,
+          skin_,       build_count_};
 }
 
 void NeighborList::restore(Snapshot snapshot) {
   row_start_ = std::move(snapshot.row_start);
   partner_ = std::move(snapshot.partner);
-  slab_start_ = std::move(snapshot.slab_start);
-  slab_particles_ = std::move(snapshot.slab_particles);
+  block_start_ = std::move(snapshot.block_start);
+  block_particles_ = std::move(snapshot.block_particles);
+  block_dims_ = snapshot.block_dims;
   position_at_build_ = std::move(snapshot.position_at_build);
   tangential = std::move(snapshot.tangential);
   contact_radius = std::move(snapshot.contact_radius);
@@ -481,15 +560,18 @@ void NeighborList::restore(Snapshot snapshot) {
   build_count_ = snapshot.build_count;
   by_coordinate_.clear();
   sort_axis_ = -1;
-  slab_of_.assign(row_count(), 0);
-  for (int s = 0; s < slab_count(); ++s)
-    for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k)
-      slab_of_[slab_particles_[k]] = static_cast<std::uint32_t>(s);
+  block_of_.assign(row_count(), 0);
+  for (int b = 0; b < block_count(); ++b)
+    for (std::uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k)
+      block_of_[block_particles_[k]] = static_cast<std::uint32_t>(b);
+  derive_colours();
   clear_selection();
 }
 
 void NeighborList::clear_selection() {
   selected_rows_.clear();
+  selected_blocks_.clear();
+  selected_colour_start_.fill(0);
   row_selected_.clear();
   selected_pairs_ = 0;
   partner_of_start_.clear();

@@ -4,13 +4,21 @@
 // Design notes.
 // - Each pair is listed once, in the row of its "first" particle, so the
 //   contact law runs once per pair and Newton's third law is exact.
-// - Determinism without atomics: particles are grouped into slabs along the
-//   longest axis, each at least one cutoff (2 r_max + skin) wide, so a pair joins
-//   particles of the same or of adjacent slabs. A pair is owned by the lower
-//   slab. Processing all even slabs in parallel, then all odd slabs, never lets
-//   two threads write the same particle, and every particle sums its
+// - Determinism without atomics: particles are grouped into blocks, each at
+//   least one cutoff (2 r_max + skin) on a side, so a pair joins particles of
+//   the same or of neighbouring blocks. The blocks are rows along the longest
+//   axis (cut at particle coordinates, about equal counts), each cut along
+//   the second axis into columns and those along the third into layers, all
+//   equal (block_axes() says how many axes are cut; 1 gives the slabs of
+//   earlier builds). A pair is owned by the lower of its two blocks in (row,
+//   column, layer) order, so a block writes only itself and its forward
+//   neighbours. Coloured by (row mod 2, column mod 3, layer mod 3), no two
+//   blocks of one colour write the same particle: the blocks of each colour
+//   run in parallel, colour after colour, and every particle sums its
 //   contributions in an order that depends on the list only, never on the
-//   thread count.
+//   thread count. With one axis that is the even slabs, then the odd ones;
+//   three give many threads enough blocks to share (docs/speed.md, "Beyond
+//   two cores").
 // - Mixed sizes (1.0 and 3.6 mm spheres in the paper): particles are binned
 //   into size levels (radii within a factor 2); each level has its own grid
 //   with cells of 2 r_max(level) + skin, and a particle searches every level's
@@ -31,10 +39,14 @@
 //   pairs of two frozen particles cost nothing. When a few flags change
 //   (sleepers waking, particles passing the domain floor: most steps),
 //   update_selection counts again only the rows those particles are in and
-//   lists again only the slabs where a row joined or left the selection;
+//   lists again only the blocks where a row joined or left the selection;
 //   the selection is the same as a fresh select's.
 #pragma once
 
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -48,8 +60,14 @@ struct ParticleStore;
 
 class NeighborList {
  public:
-  // The pair passes' default end_slab: nothing to do after a slab.
-  struct NoEndSlab {
+  // The colours of the blocks (2 along the rows, 3 along the columns and the layers).
+  static constexpr int kColours = 18;
+  // Shares of a colour's blocks per thread: enough for the threads that
+  // finish first to take more.
+  static constexpr int kSharesPerThread = 8;
+
+  // The pair passes' default end_block: nothing to do after a block.
+  struct NoEndBlock {
     void operator()() const {}
   };
 
@@ -66,15 +84,43 @@ class NeighborList {
   bool needs_rebuild(const ParticleStore& particles, std::span<const std::uint32_t> moved) const;
 
   std::size_t pair_count() const { return partner_.size(); }
-  int slab_count() const { return static_cast<int>(slab_start_.size()) - 1; }
   std::uint64_t build_count() const { return build_count_; }
 
-  // Calls visit(i, j, pair_index) for every pair, slab by slab: first all even
-  // slabs in parallel, then all odd slabs, and end_slab() after each slab on
-  // the thread that visited it. Must be called inside an OpenMP parallel
-  // region (it uses orphaned `omp for`); outside one it runs serially.
-  template <class Visit, class EndSlab = NoEndSlab>
-  void for_each_pair(Visit&& visit, EndSlab&& end_slab = {}) const;
+  // How many of the three axes the next build cuts into blocks: 1 (slabs
+  // along the longest axis, the default), 2 or 3 ([simulation] block_axes).
+  // The list's pairs do not depend on it, the order of the sums does.
+  void set_block_axes(int axes);
+  int block_axes() const { return block_axes_; }
+  int block_count() const { return static_cast<int>(block_start_.size()) - 1; }
+  std::uint32_t block_of(std::uint32_t particle) const { return block_of_[particle]; }
+  // The blocks of one colour, ascending, in the order the passes hand them out.
+  std::span<const std::uint32_t> colour_blocks(int colour) const {
+    return std::span(colour_blocks_)
+        .subspan(colour_start_[colour], colour_start_[colour + 1] - colour_start_[colour]);
+  }
+  // The same for the selection: the blocks of one colour with a selected pair.
+  std::span<const std::uint32_t> selected_colour_blocks(int colour) const {
+    return std::span(selected_blocks_)
+        .subspan(selected_colour_start_[colour],
+                 selected_colour_start_[colour + 1] - selected_colour_start_[colour]);
+  }
+
+  // Calls visit(i, j, pair_index) for every pair, block by block: the blocks
+  // of each colour in parallel, colour after colour, and end_block() after
+  // each block on the thread that visited it. A thread takes share_size()
+  // consecutive blocks of a colour at a time, so that a pass does not pay
+  // for handing out thousands of small blocks one by one; the blocks of one
+  // colour share no particle, so which thread takes which never changes a
+  // sum. Must be called inside an OpenMP parallel region (it uses orphaned
+  // `omp for`); outside one it runs serially.
+  template <class Visit, class EndBlock = NoEndBlock>
+  void for_each_pair(Visit&& visit, EndBlock&& end_block = {}) const;
+
+  // How many consecutive blocks of one colour a thread takes at a time when
+  // `count` are shared by `threads`: about kSharesPerThread shares each.
+  static int share_size(int count, int threads) {
+    return std::max(1, count / (static_cast<int>(kSharesPerThread) * threads));
+  }
 
   // Selects the pairs with flagged[i] or flagged[j] (one flag per particle).
   // A build clears the selection; select again after it.
@@ -87,14 +133,17 @@ class NeighborList {
   std::size_t selected_pair_count() const { return selected_pairs_; }
   // As for_each_pair, over the selected pairs only, in the same order.
   // `flagged` must be the flags the selection was made with.
-  template <class Visit, class EndSlab = NoEndSlab>
+  template <class Visit, class EndBlock = NoEndBlock>
   void for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
-                              EndSlab&& end_slab = {}) const;
+                              EndBlock&& end_block = {}) const;
 
   // The complete list, for checkpoints: restoring a snapshot gives the same
   // pairs in the same order, so a restarted run sums in the same order.
   struct Snapshot {
-    std::vector<std::uint32_t> row_start, partner, slab_start, slab_particles;
+    std::vector<std::uint32_t> row_start, partner, block_start, block_particles;
+    // Rows, columns and layers (block index: (row * dims[1] + column) *
+    // dims[2] + layer; {0, 1, 1} before the first build).
+    std::array<std::uint32_t, 3> block_dims{0, 1, 1};
     std::vector<Vec3> position_at_build, tangential;
     std::vector<double> contact_radius;
     double skin = 0.0;
@@ -108,10 +157,15 @@ class NeighborList {
   std::vector<double> contact_radius;  // m, of the last contact evaluation (0: apart)
 
  private:
-  std::vector<std::uint32_t> row_start_;       // N+1, CSR by first particle
-  std::vector<std::uint32_t> partner_;         // second particle of each pair, ascending in a row
-  std::vector<std::uint32_t> slab_start_;      // slabs+1, into slab_particles_
-  std::vector<std::uint32_t> slab_particles_;  // particles of each slab, ascending
+  std::vector<std::uint32_t> row_start_;        // N+1, CSR by first particle
+  std::vector<std::uint32_t> partner_;          // second particle of each pair, ascending in a row
+  std::vector<std::uint32_t> block_start_;      // blocks+1, into block_particles_
+  std::vector<std::uint32_t> block_particles_;  // particles of each block, ascending
+  std::array<std::uint32_t, 3> block_dims_{0, 1, 1};  // as Snapshot::block_dims
+  int block_axes_ = 1;
+  // The blocks by colour (derived from block_dims_, not in the snapshot).
+  std::array<std::uint32_t, kColours + 1> colour_start_{};
+  std::vector<std::uint32_t> colour_blocks_;
   std::vector<Vec3> position_at_build_;
   double skin_ = 0.0;
   std::uint64_t build_count_ = 0;
@@ -119,24 +173,33 @@ class NeighborList {
   // Pairs of a row the selection visits: all of them when its particle is
   // flagged, else those with a flagged partner.
   std::uint32_t selected_in_row(std::uint32_t i, std::span<const std::uint8_t> flagged) const;
-  // Lists slab s's rows that have a selected pair, in slab order.
-  void list_selected_rows(int s);
+  // Lists block b's rows that have a selected pair, in block order.
+  void list_selected_rows(int b);
+  // Lists the blocks with a selected row, by colour.
+  void list_selected_blocks();
+  // A block's colour, and the blocks by colour (colour_start_, colour_blocks_:
+  // the blocks that hold particles) from the blocks.
+  int colour_of(std::uint32_t b) const;
+  void derive_colours();
   // No selection, and no transposed list (after a build or a restore).
   void clear_selection();
 
-  std::vector<std::uint32_t> slab_of_;  // per particle (derived, not in the snapshot)
+  std::vector<std::uint32_t> block_of_;  // per particle (derived, not in the snapshot)
   // The selection (derived, not in the snapshot; empty: none made since the
-  // last build): per slab, the first particles of the rows it visits, in slab
-  // order; per particle, the pairs of its row it visits.
+  // last build): per block, the first particles of the rows it visits, in
+  // block order; the blocks with such rows, by colour; per particle, the
+  // pairs of its row it visits.
   std::vector<std::vector<std::uint32_t>> selected_rows_;
+  std::array<std::uint32_t, kColours + 1> selected_colour_start_{};
+  std::vector<std::uint32_t> selected_blocks_;
   std::vector<std::uint32_t> row_selected_;
   std::size_t selected_pairs_ = 0;
   // The rows each particle is a partner in (made at the first update after a
   // build; empty: not made), and update_selection's scratch.
   std::vector<std::uint32_t> partner_of_start_, partner_of_;
   std::vector<std::uint32_t> recount_rows_;
-  std::vector<std::uint8_t> slab_to_list_;
-  // The particles by coordinate along the slab axis at the last build
+  std::vector<std::uint8_t> block_to_list_;
+  // The particles by coordinate along the rows' axis at the last build
   // (derived, not in the snapshot; empty: sort afresh).
   std::vector<std::uint32_t> by_coordinate_;
   int sort_axis_ = -1;
@@ -146,36 +209,47 @@ class NeighborList {
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> chunk_pairs_;
 };
 
-template <class Visit, class EndSlab>
-void NeighborList::for_each_pair(Visit&& visit, EndSlab&& end_slab) const {
-  const int slabs = slab_count();
-  for (int parity = 0; parity < 2; ++parity) {
-#pragma omp for schedule(dynamic, 1)
-    for (int s = parity; s < slabs; s += 2) {
-      for (std::uint32_t k = slab_start_[s]; k < slab_start_[s + 1]; ++k) {
-        const std::uint32_t i = slab_particles_[k];
+template <class Visit, class EndBlock>
+void NeighborList::for_each_pair(Visit&& visit, EndBlock&& end_block) const {
+  const int threads = omp_get_num_threads();
+  for (int colour = 0; colour < kColours; ++colour) {
+    const int first = static_cast<int>(colour_start_[colour]),
+              last = static_cast<int>(colour_start_[colour + 1]);
+    if (first == last)
+      continue;  // the same on every thread: no barrier for an empty colour
+    const int chunk = share_size(last - first, threads);
+#pragma omp for schedule(dynamic, chunk)
+    for (int k = first; k < last; ++k) {
+      const std::uint32_t b = colour_blocks_[k];
+      for (std::uint32_t q = block_start_[b]; q < block_start_[b + 1]; ++q) {
+        const std::uint32_t i = block_particles_[q];
         for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
           visit(i, partner_[p], p);
       }
-      end_slab();
+      end_block();
     }
   }
 }
 
-template <class Visit, class EndSlab>
+template <class Visit, class EndBlock>
 void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
-                                          EndSlab&& end_slab) const {
-  const int slabs = static_cast<int>(selected_rows_.size());
-  for (int parity = 0; parity < 2; ++parity) {
-#pragma omp for schedule(dynamic, 1)
-    for (int s = parity; s < slabs; s += 2) {
-      for (const std::uint32_t i : selected_rows_[s]) {
+                                          EndBlock&& end_block) const {
+  const int threads = omp_get_num_threads();
+  for (int colour = 0; colour < kColours; ++colour) {
+    const int first = static_cast<int>(selected_colour_start_[colour]),
+              last = static_cast<int>(selected_colour_start_[colour + 1]);
+    if (first == last)
+      continue;
+    const int chunk = share_size(last - first, threads);
+#pragma omp for schedule(dynamic, chunk)
+    for (int k = first; k < last; ++k) {
+      for (const std::uint32_t i : selected_rows_[selected_blocks_[k]]) {
         const bool row_flagged = flagged[i] != 0;
         for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
           if (row_flagged || flagged[partner_[p]] != 0)
             visit(i, partner_[p], p);
       }
-      end_slab();
+      end_block();
     }
   }
 }

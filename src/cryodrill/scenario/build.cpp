@@ -97,6 +97,7 @@ SimulationConfig simulation_config(const Scenario& scenario) {
   c.max_thermal_interval_s =
       TimeScale{s.time_scale}.simulation_time_s(scenario.output.timeseries_every_s) / 4.0;
   c.neighbor_skin_m = s.neighbor_skin_m;
+  c.block_axes = s.block_axes;
   return c;
 }
 

@@ -154,6 +154,11 @@ void write_thermal_fraction(const KeyWriter& writer, const SimulationSettings& s
     writer.line("thermal_fraction", format_number(simulation.thermal_fraction));
 }
 
+void write_block_axes(const KeyWriter& writer, const SimulationSettings& simulation) {
+  if (simulation.block_axes != SimulationSettings{}.block_axes)
+    writer.line("block_axes", std::to_string(simulation.block_axes));
+}
+
 // [simulation]
 const std::vector<Key<SimulationSettings>>& simulation_keys() {
   static const std::vector<Key<SimulationSettings>> keys = {
@@ -200,6 +205,21 @@ const std::vector<Key<SimulationSettings>>& simulation_keys() {
        .field = &SimulationSettings::neighbor_skin_m,
        .bounds = kNonNegative,
        .meaning = "Verlet skin of the neighbour list. `0` means 0.4 × the smallest radius."},
+      {.name = "block_axes",
+       .unit = "1",
+       .field = &SimulationSettings::block_axes,
+       .integers = {.min = 1, .max = 3},
+       .write = write_block_axes,
+       .meaning = "How the pair passes share a step between threads: the neighbour list's "
+                  "blocks, each at least a cutoff on a side, are rows along the longest axis "
+                  "(`1`: slabs), cut into columns along the second (`2`) and into layers along "
+                  "the third (`3`). `1` is the fastest up to 4 threads; from 8, `3` (on a paper "
+                  "case at 44-58 mm it leaves the pair pass 84-90 % efficient at 16 threads, "
+                  "slabs 30-36 %, and costs 19 % more per step on 1 thread; docs/speed.md, "
+                  "\"Beyond two cores\"). The results are the same for any thread count either "
+                  "way, but differ in their last bits between settings (sums in another order), "
+                  "so a sample prepared at one is not another's. Written in the "
+                  "resolved scenario only when not `1`."},
       {.name = "threads",
        .unit = "1",
        .field = &SimulationSettings::threads,

@@ -33,6 +33,7 @@ struct SimulationSettings {
   // A derived interval: N dt <= thermal_fraction x the shortest m c / sum H.
   double thermal_fraction = kThermalFraction;
   double neighbor_skin_m = 0.0;  // Verlet skin; 0: 0.4 x smallest radius
+  int block_axes = 1;            // the neighbour list's blocks: 1 (slabs), 2 or 3 axes
   int threads = 0;               // OpenMP threads; 0: the OpenMP default (CLI --threads wins)
   // Time scaling S (DESIGN.md 1.6): the mechanics run S times faster (rpm and
   // feed x S) and every heat capacity is divided by S, so the thermal history

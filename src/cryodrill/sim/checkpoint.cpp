@@ -1,6 +1,6 @@
-// Checkpoint file format, version 6 (version 5: without the fields; versions
-// 1 to 4, refused: conductances where version 5 has contact radii;
-// checkpoint.hpp).
+// Checkpoint file format, version 7 (version 6: without the block grid, read
+// as slabs; version 5: without the fields either; versions 1 to 4, refused:
+// conductances where version 5 has contact radii; checkpoint.hpp).
 //
 // Every number is little-endian (the host's order: see the static_assert
 // below); "vector<T>" is a u64 element count followed by the raw elements; a
@@ -22,7 +22,7 @@
 //                  i32 shape (WallShape), Vec3 point, Vec3 normal, f64 radius,
 //                  Vec3 velocity, i32 material,
 //                  u8 has_temperature (0 or 1), f64 temperature (0 when none)
-//     neighbors    vector<u32> row_start, partner, slab_start, slab_particles,
+//     neighbors    vector<u32> row_start, partner, block_start, block_particles,
 //                  vector<Vec3> position_at_build, tangential,
 //                  vector<f64> contact_radius, f64 skin, u64 build_count
 //     vector<Vec3> wall_tangential, vector<f64> wall_contact_radius,
@@ -38,6 +38,9 @@
 //     fields       (version 6) u64 count of further thermal fields, then for each:
 //                  vector<f64> temperature_k, its heat (as above),
 //                  vector<f64> element_temperature_k, element_heat_w
+//     block grid   (version 7) u32 × 3: the neighbour list's rows, columns and
+//                  layers of blocks (their product is the block count);
+//                  before, its blocks were slabs: (count, 1, 1)
 //     driver state u64 length, then that many bytes
 //                  (CheckpointHeader::driver_state)
 //   trailer
@@ -249,8 +252,8 @@ ParticleStore get_particles(Reader& in) {
 void put_neighbors(Writer& out, const NeighborList::Snapshot& s) {
   out.put_vector(s.row_start);
   out.put_vector(s.partner);
-  out.put_vector(s.slab_start);
-  out.put_vector(s.slab_particles);
+  out.put_vector(s.block_start);
+  out.put_vector(s.block_particles);
   out.put_vector(s.position_at_build);
   out.put_vector(s.tangential);
   out.put_vector(s.contact_radius);
@@ -262,8 +265,8 @@ NeighborList::Snapshot get_neighbors(Reader& in) {
   NeighborList::Snapshot s;
   s.row_start = in.get_vector<std::uint32_t>("neighbour row_start");
   s.partner = in.get_vector<std::uint32_t>("neighbour partner");
-  s.slab_start = in.get_vector<std::uint32_t>("neighbour slab_start");
-  s.slab_particles = in.get_vector<std::uint32_t>("neighbour slab_particles");
+  s.block_start = in.get_vector<std::uint32_t>("neighbour block_start");
+  s.block_particles = in.get_vector<std::uint32_t>("neighbour block_particles");
   s.position_at_build = in.get_vector<Vec3>("neighbour position_at_build");
   s.tangential = in.get_vector<Vec3>("neighbour tangential");
   s.contact_radius = in.get_vector<double>("neighbour contact_radius");
@@ -435,6 +438,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
     put_tool(out, *snapshot.tool);
   put_sleep(out, snapshot.sleep);
   put_fields(out, snapshot.fields);
+  for (const std::uint32_t d : snapshot.neighbors.block_dims)
+    out.put(d);
   out.put<std::uint64_t>(header.driver_state.size());
   out.put_bytes(header.driver_state);
 
@@ -522,6 +527,18 @@ SimulationSnapshot read_checkpoint(const std::filesystem::path& path,
   snapshot.sleep = get_sleep(in);
   if (version >= 6)
     snapshot.fields = get_fields(in);
+  NeighborList::Snapshot& neighbors = snapshot.neighbors;
+  const std::uint64_t blocks = neighbors.block_start.empty() ? 0 : neighbors.block_start.size() - 1;
+  if (version >= 7) {
+    for (std::uint32_t& d : neighbors.block_dims)
+      d = in.get<std::uint32_t>("the neighbour block grid");
+    const std::uint64_t grid =
+        std::uint64_t{neighbors.block_dims[0]} * neighbors.block_dims[1] * neighbors.block_dims[2];
+    if (grid != blocks)
+      in.damaged(fmt::format("a block grid of {} blocks for {} neighbour blocks", grid, blocks));
+  } else {
+    neighbors.block_dims = {static_cast<std::uint32_t>(blocks), 1, 1};
+  }
   const auto length = in.get<std::uint64_t>("the driver state length");
   if (length > in.remaining())
     in.damaged(

@@ -26,8 +26,9 @@ class CheckpointError : public std::runtime_error {
 // do); the sample cache keys its samples by kOldestCheckpointVersion, so a
 // cached sample this build cannot read is prepared again. Version 6 added
 // the further thermal fields at the end of the state (a version 5 file is
-// read as having none).
-inline constexpr std::uint32_t kCheckpointVersion = 6;
+// read as having none), version 7 the neighbour list's block grid after them
+// (an older file's blocks are read as the slabs they were).
+inline constexpr std::uint32_t kCheckpointVersion = 7;
 inline constexpr std::uint32_t kOldestCheckpointVersion = 5;
 inline constexpr const char* kOlderCheckpointAdvice =
     "it was written by a build before contacts kept their contact radius (commit 5330fd7 "

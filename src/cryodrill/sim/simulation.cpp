@@ -88,6 +88,7 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   scratch_.heat.wall_heat_flow.assign(n, 0.0);
 
   // Forces at t = 0, needed by the first half kick, and the first heat interval.
+  state_.neighbors.set_block_axes(config.block_axes);
   rebuild_neighbors(model_, nullptr, state_, scratch_);
   add_wall_contacts(model_, state_, scratch_.active);
   add_pair_contacts(model_, state_, scratch_);

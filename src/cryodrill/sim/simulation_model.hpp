@@ -34,6 +34,9 @@ struct SimulationConfig {
   // come as often as asked.
   double max_thermal_interval_s = 0.0;
   double neighbor_skin_m = 0.0;  // 0: 0.4 x smallest radius
+  // Axes the neighbour list cuts into blocks (NeighborList::set_block_axes):
+  // 1, slabs, is the fastest on a few threads; 3 lets many share a step.
+  int block_axes = 1;
   SleepSettings sleep;
 };
 

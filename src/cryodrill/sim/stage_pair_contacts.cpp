@@ -62,7 +62,7 @@ void add_pair_contacts(const SimulationModel& model, SimulationState& state, Ste
   // of a contact with a wall, and a sleeper within the skin of a fast
   // particle is asked to wake. A touching pair goes into its thread's batch,
   // whose contacts get the law together when it is full and at the end of
-  // each slab.
+  // each block.
   auto pair_contact = [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair, auto all_moving) {
     constexpr bool kAllMoving = decltype(all_moving)::value;
     const Vec3 delta = p.position[i] - p.position[j];
@@ -115,8 +115,8 @@ void add_pair_contacts(const SimulationModel& model, SimulationState& state, Ste
     if (batch.contacts.full())
       apply_pair_batch(batch, dt, p, neighbors);
   };
-  // A slab's last pairs are applied before its thread takes another slab.
-  auto end_slab = [&] { apply_pair_batch(batches[omp_get_thread_num()], dt, p, neighbors); };
+  // A block's last pairs are applied before its thread takes another block.
+  auto end_block = [&] { apply_pair_batch(batches[omp_get_thread_num()], dt, p, neighbors); };
 
 #pragma omp parallel if (active.active_count >= kParallelMinParticles)
   {
@@ -125,14 +125,14 @@ void add_pair_contacts(const SimulationModel& model, SimulationState& state, Ste
           [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
             pair_contact(i, j, pair, std::true_type{});
           },
-          end_slab);
+          end_block);
     } else {
       neighbors.for_each_selected_pair(
           active.moving,
           [&](std::uint32_t i, std::uint32_t j, std::uint32_t pair) {
             pair_contact(i, j, pair, std::false_type{});
           },
-          end_slab);
+          end_block);
     }
   }
 

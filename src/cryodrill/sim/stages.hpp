@@ -60,7 +60,7 @@ void add_wall_contacts(const SimulationModel& model, SimulationState& state,
 void add_tool_contacts(const SimulationModel& model, const ToolBody& tool, SimulationState& state,
                        StepScratch& scratch);
 
-// Particle-particle contacts, each pair once (even slabs, then odd slabs):
+// Particle-particle contacts, each pair once (the blocks of each colour in turn):
 // every pair while all move, else the pairs with a moving particle. A still
 // particle acts as an immovable body, and a sleeper within the skin of a
 // fast particle is asked to wake (scratch.wake).
