@@ -145,8 +145,8 @@ double phase_span(std::span<const double> share_work, int threads) {
 // colour's blocks in shares (NeighborList::share_size), each share to
 // whichever thread is free first, colour after colour, each colour as long as
 // its busiest thread (phase_span). For lists of the run's particles cut
-// along 1 (slabs), 2 and 3 axes (the run's own). The per-particle stages
-// split evenly and are not modelled.
+// along 1 (slabs), 2 and 3 axes, whatever its own list's block_axes. The
+// per-particle stages split evenly and are not modelled.
 void print_block_work(const Simulation& sim) {
   std::vector<std::uint8_t> moving(sim.particles().size());
   for (std::size_t i = 0; i < moving.size(); ++i)

@@ -154,6 +154,8 @@ void write_thermal_fraction(const KeyWriter& writer, const SimulationSettings& s
     writer.line("thermal_fraction", format_number(simulation.thermal_fraction));
 }
 
+// Written only when set, as thermal_fraction: at the default (slabs, what
+// every earlier build did) the hashes of before stand.
 void write_block_axes(const KeyWriter& writer, const SimulationSettings& simulation) {
   if (simulation.block_axes != SimulationSettings{}.block_axes)
     writer.line("block_axes", std::to_string(simulation.block_axes));
