@@ -16,7 +16,6 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -113,16 +112,13 @@ tool_margin_m = 0.002
   const Scenario scenario = load_scenario_string(text, "case.toml", dir);
   expect_golden({0x42d996f203fa00cb, 0x652a56535e66d602}, [&] {
     DrillingRun run = build_drilling_run(scenario, {});
-    std::size_t slept = 0;  // the most asleep at once
-    for (int s = 0; s < 20000; ++s) {
+    for (int s = 0; s < 20000; ++s)
       run.step();
-      slept = std::max(slept, run.simulation().asleep_particles());
-    }
-    // Not vacuous: the floor froze the bottom layer, something slept on the
-    // way, and the tool is in the bed, pushing it.
+    // Not vacuous: the floor froze the bottom layer, something slept, and
+    // the tool is in the bed, pushing it.
     const Simulation& sim = run.simulation();
     EXPECT_LT(sim.active_particles(), sim.particles().size());
-    EXPECT_GT(slept, 0u);
+    EXPECT_GT(sim.asleep_particles(), 0u);
     EXPECT_GT(norm(sim.tool_force()), 0.0);
     return hashes_of(sim, run.state_text(), dir);
   });

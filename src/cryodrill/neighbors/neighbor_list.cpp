@@ -295,9 +295,10 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   tangential.clear();
   contact_radius.clear();
   clear_selection();
-  derive_colours();
-  if (n == 0)
+  if (n == 0) {
+    derive_colours();  // none
     return;
+  }
 
   // Rows along the longest axis of the bounding box, cut at particle
   // coordinates so each row holds about the same number of particles and
