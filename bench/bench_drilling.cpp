@@ -44,6 +44,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -130,23 +131,38 @@ struct TimedRun {
   std::uint64_t hash = 0;
 };
 
-// How long one phase of the pair pass lasts on `threads` threads: its shares,
-// in order, each to whichever thread is free first (schedule(dynamic, 1)),
-// until the busiest is done.
-double phase_span(std::span<const double> share_work, int threads) {
+// How long one colour of the pair pass lasts on `threads` threads, its
+// blocks handed out as NeighborList does: each thread's own run of
+// consecutive blocks (NeighborList::thread_blocks, by `block_work`) from the
+// front, then, once done, the next block of the following threads' runs;
+// each block to the thread free first, until the busiest is done.
+double colour_span(std::span<const double> block_work, int threads) {
+  const int count = static_cast<int>(block_work.size());
+  std::vector<std::uint64_t> pairs_before(block_work.size() + 1, 0);
+  for (int k = 0; k < count; ++k)
+    pairs_before[k + 1] = pairs_before[k] + static_cast<std::uint64_t>(block_work[k]);
+  std::vector<int> next(threads), end(threads);
+  for (int t = 0; t < threads; ++t)
+    std::tie(next[t], end[t]) = NeighborList::thread_blocks(pairs_before, 0, count, t, threads);
   std::vector<double> busy_until(static_cast<std::size_t>(threads), 0.0);
-  for (const double w : share_work)
-    *std::min_element(busy_until.begin(), busy_until.end()) += w;
+  for (int left = count; left > 0; --left) {
+    const int t = static_cast<int>(std::min_element(busy_until.begin(), busy_until.end()) -
+                                   busy_until.begin());
+    for (int r = 0; r < threads; ++r)
+      if (const int owner = (t + r) % threads; next[owner] < end[owner]) {
+        busy_until[t] += block_work[next[owner]++];
+        break;
+      }
+  }
   return *std::max_element(busy_until.begin(), busy_until.end());
 }
 
 // The pair pass's work per block (the pairs it evaluates: those with a
-// moving particle) and the speedup the colours leave it at T threads: each
-// colour's blocks in shares (NeighborList::share_size), each share to
-// whichever thread is free first, colour after colour, each colour as long as
-// its busiest thread (phase_span). For lists of the run's particles cut
-// along 1 (slabs), 2 and 3 axes, whatever its own list's block_axes. The
-// per-particle stages split evenly and are not modelled.
+// moving particle) and the speedup the colours leave it at T threads, each
+// colour as long as its busiest thread (colour_span), colour after colour.
+// For lists of the run's particles cut along 1 (slabs), 2 and 3 axes,
+// whatever its own list's block_axes. The per-particle stages split evenly
+// and are not modelled.
 void print_block_work(const Simulation& sim) {
   std::vector<std::uint8_t> moving(sim.particles().size());
   for (std::size_t i = 0; i < moving.size(); ++i)
@@ -171,13 +187,10 @@ void print_block_work(const Simulation& sim) {
     for (const int threads : {2, 4, 8, 16, 32}) {
       double span = 0.0;
       for (int colour = 0; colour < NeighborList::kColours; ++colour) {
-        const std::span<const std::uint32_t> blocks = list.selected_colour_blocks(colour);
-        const int count = static_cast<int>(blocks.size());
-        const int chunk = NeighborList::share_size(count, threads);
-        std::vector<double> share_work((count + chunk - 1) / chunk, 0.0);
-        for (int k = 0; k < count; ++k)
-          share_work[k / chunk] += work[blocks[k]];
-        span += phase_span(share_work, threads);
+        std::vector<double> block_work;
+        for (const std::uint32_t b : list.selected_colour_blocks(colour))
+          block_work.push_back(work[b]);
+        span += colour_span(block_work, threads);
       }
       const double speedup = span > 0.0 ? total / span : 1.0;
       fmt::print("block_speedup axes={} threads={} pair_pass={:.2f} efficiency={:.2f}\n", axes,

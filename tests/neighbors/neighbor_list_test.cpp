@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <set>
 #include <span>
@@ -49,6 +50,17 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_within(const ParticleSto
   return pairs;
 }
 
+// A list of the bed (skin 0.2 mm) in blocks of `axes` axes, with the pairs
+// of the flagged particles selected.
+NeighborList selected_list(const ParticleStore& p, int axes,
+                           std::span<const std::uint8_t> flagged) {
+  NeighborList list;
+  list.set_block_axes(axes);
+  list.build(p, 0.2e-3);
+  list.select(flagged);
+  return list;
+}
+
 TEST(NeighborList, ListsExactlyThePairsWithinTheSkin) {
   const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
   const ParticleStore p = mixed_bed(materials);
@@ -87,10 +99,7 @@ TEST(NeighborList, NoTwoBlocksOfOneColourShareAParticle) {
     flagged[i] = p.position[i].z > 0.008 && p.position[i].x > -0.005 ? 1 : 0;
   for (const int axes : {1, 2, 3}) {
     SCOPED_TRACE(std::to_string(axes) + " block axes");
-    NeighborList list;
-    list.set_block_axes(axes);
-    list.build(p, 0.2e-3);
-    list.select(flagged);
+    const NeighborList list = selected_list(p, axes, flagged);
     for (const bool selected : {false, true}) {
       SCOPED_TRACE(selected ? "selected pairs" : "all pairs");
       std::vector<int> colour_of(static_cast<std::size_t>(list.block_count()), -1);
@@ -207,6 +216,109 @@ std::vector<std::uint32_t> selected_pairs(const NeighborList& list,
   return visited;
 }
 
+// The runs of a colour's blocks that the threads own: consecutive, in thread
+// order, covering the colour, each cut at the block boundary nearest its
+// share of the pairs, so no thread's run is further from its share than
+// half the largest block on either side.
+TEST(NeighborList, EachThreadOwnsTheRunNearestItsShareOfPairs) {
+  auto runs = [](const std::vector<std::uint64_t>& pairs_before, int threads) {
+    std::vector<std::pair<int, int>> out;
+    for (int t = 0; t < threads; ++t)
+      out.push_back(NeighborList::thread_blocks(
+          pairs_before, 0, static_cast<int>(pairs_before.size()) - 1, t, threads));
+    return out;
+  };
+  using Runs = std::vector<std::pair<int, int>>;
+  // Blocks of 10, 10, 10, 10 pairs.
+  EXPECT_EQ(runs({0, 10, 20, 30, 40}, 2), (Runs{{0, 2}, {2, 4}}));
+  EXPECT_EQ(runs({0, 10, 20, 30, 40}, 4), (Runs{{0, 1}, {1, 2}, {2, 3}, {3, 4}}));
+  // 40, 30, 30: half is 50, nearer the boundary at 40 than at 70.
+  EXPECT_EQ(runs({0, 40, 70, 100}, 2), (Runs{{0, 1}, {1, 3}}));
+  // 30, 30, 40: nearer 60 than 30.
+  EXPECT_EQ(runs({0, 30, 60, 100}, 2), (Runs{{0, 2}, {2, 3}}));
+  // More threads than blocks: some own none, all blocks are owned once (a
+  // share halfway between two boundaries takes the later).
+  EXPECT_EQ(runs({0, 50, 100}, 4), (Runs{{0, 1}, {1, 1}, {1, 2}, {2, 2}}));
+  // Part of a longer list (a colour after another): the cuts stay inside it.
+  const std::vector<std::uint64_t> list{0, 7, 17, 27, 37, 47};
+  EXPECT_EQ(NeighborList::thread_blocks(list, 1, 5, 0, 2), std::pair(1, 3));
+  EXPECT_EQ(NeighborList::thread_blocks(list, 1, 5, 1, 2), std::pair(3, 5));
+
+  std::uint32_t state = 99;  // a small LCG, the same on every machine
+  auto next = [&state] { return state = state * 1664525u + 1013904223u; };
+  for (int round = 0; round < 50; ++round) {
+    std::vector<std::uint64_t> pairs_before{0};
+    std::uint64_t largest = 0;
+    const int blocks = 1 + static_cast<int>(next() % 40);
+    for (int k = 0; k < blocks; ++k) {
+      const std::uint64_t pairs = next() % 200;  // empty blocks too
+      largest = std::max(largest, pairs);
+      pairs_before.push_back(pairs_before.back() + pairs);
+    }
+    const double total = static_cast<double>(pairs_before.back());
+    for (int threads = 1; threads <= 9; ++threads) {
+      const Runs r = runs(pairs_before, threads);
+      ASSERT_EQ(r.front().first, 0);
+      ASSERT_EQ(r.back().second, blocks);
+      for (int t = 0; t < threads; ++t) {
+        ASSERT_LE(r[t].first, r[t].second);
+        if (t > 0) {
+          ASSERT_EQ(r[t].first, r[t - 1].second) << "runs are consecutive";
+        }
+        const double start = static_cast<double>(pairs_before[r[t].first]);
+        EXPECT_LE(std::abs(start - total * t / threads), 0.5 * static_cast<double>(largest) + 1.0)
+            << "round " << round << ", thread " << t << " of " << threads;
+      }
+    }
+  }
+}
+
+// The passes inside a parallel region of more threads than cores: every
+// pair is visited once, and every block ends once, whichever thread takes
+// it (a thread done with its own run takes the others').
+TEST(NeighborList, EveryPairOnceOnEightThreads) {
+  const MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
+  const ParticleStore p = mixed_bed(materials);
+  std::vector<std::uint8_t> flagged(p.size());
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    flagged[i] = p.position[i].z > 0.008 ? 1 : 0;
+  for (const int axes : {1, 3}) {
+    SCOPED_TRACE(std::to_string(axes) + " block axes");
+    const NeighborList list = selected_list(p, axes, flagged);
+    for (const bool selected : {false, true}) {
+      SCOPED_TRACE(selected ? "selected pairs" : "all pairs");
+      std::vector<std::atomic<int>> visits(list.pair_count());
+      std::atomic<int> blocks_ended{0};
+      auto visit = [&](std::uint32_t, std::uint32_t, std::uint32_t pair) { ++visits[pair]; };
+      auto end_block = [&] { ++blocks_ended; };
+      for (int pass = 0; pass < 3; ++pass) {  // the runs are set again by each pass
+#pragma omp parallel num_threads(8)
+        {
+          if (selected)
+            list.for_each_selected_pair(flagged, visit, end_block);
+          else
+            list.for_each_pair(visit, end_block);
+        }
+      }
+      std::size_t visited = 0, wrong = 0;
+      for (std::uint32_t pair = 0; pair < visits.size(); ++pair) {
+        const int v = visits[pair];
+        visited += v > 0 ? 1 : 0;
+        wrong += v != 0 && v != 3 ? 1 : 0;
+        if (!selected)
+          wrong += v != 3 ? 1 : 0;
+      }
+      EXPECT_EQ(wrong, 0u);
+      EXPECT_EQ(visited, selected ? list.selected_pair_count() : list.pair_count());
+      std::size_t blocks = 0;
+      for (int colour = 0; colour < NeighborList::kColours; ++colour)
+        blocks += selected ? list.selected_colour_blocks(colour).size()
+                           : list.colour_blocks(colour).size();
+      EXPECT_EQ(blocks_ended, static_cast<int>(3 * blocks));
+    }
+  }
+}
+
 TEST(NeighborList, UpdatedSelectionIsTheFreshSelectionPairForPair) {
   // The dynamic domain's pattern: the lower part of the mixed bed frozen,
   // then rounds of a few flags changing (sleepers, particles passing the
@@ -241,6 +353,9 @@ TEST(NeighborList, UpdatedSelectionIsTheFreshSelectionPairForPair) {
     const std::vector<std::uint32_t> expected = selected_pairs(fresh, flagged);
     ASSERT_EQ(selected_pairs(updated, flagged), expected) << "round " << round;
     ASSERT_EQ(updated.selected_pair_count(), expected.size()) << "round " << round;
+    // The blocks' pair counts too, by which the threads share them out.
+    ASSERT_TRUE(std::ranges::equal(updated.selected_pairs_before(), fresh.selected_pairs_before()))
+        << "round " << round;
     std::size_t with_flag = 0;
     for (const auto& [i, j] : pairs_within(p, 0.2e-3))
       with_flag += (flagged[i] != 0 || flagged[j] != 0) ? 1 : 0;

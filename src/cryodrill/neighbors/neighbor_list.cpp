@@ -157,20 +157,47 @@ std::uint32_t NeighborList::selected_in_row(std::uint32_t i,
 void NeighborList::list_selected_rows(int b) {
   std::vector<std::uint32_t>& rows = selected_rows_[b];
   rows.clear();
+  std::uint64_t pairs = 0;
   for (std::uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k)
-    if (const std::uint32_t i = block_particles_[k]; row_selected_[i] > 0)
+    if (const std::uint32_t i = block_particles_[k]; row_selected_[i] > 0) {
       rows.push_back(i);
+      pairs += row_selected_[i];
+    }
+  selected_block_pairs_[b] = pairs;
 }
 
 void NeighborList::list_selected_blocks() {
   selected_blocks_.clear();
+  selected_pairs_before_.assign(1, 0);
   selected_colour_start_[0] = 0;
   for (int colour = 0; colour < kColours; ++colour) {
     for (const std::uint32_t b : colour_blocks(colour))
-      if (!selected_rows_[b].empty())
+      if (!selected_rows_[b].empty()) {
         selected_blocks_.push_back(b);
+        selected_pairs_before_.push_back(selected_pairs_before_.back() + selected_block_pairs_[b]);
+      }
     selected_colour_start_[colour + 1] = static_cast<std::uint32_t>(selected_blocks_.size());
   }
+}
+
+std::pair<int, int> NeighborList::thread_blocks(std::span<const std::uint64_t> pairs_before,
+                                                int begin, int end, int thread, int threads) {
+  const std::uint64_t base = pairs_before[begin];
+  const std::uint64_t pairs = pairs_before[end] - base;
+  // Thread t's run starts at the block boundary nearest to t / threads of
+  // the colour's pairs (the last thread's runs to the end).
+  auto cut = [&](int t) {
+    if (t >= threads)
+      return end;
+    const std::uint64_t target = base + pairs * static_cast<std::uint64_t>(t) / threads;
+    const int after = static_cast<int>(
+        std::lower_bound(pairs_before.begin() + begin, pairs_before.begin() + end, target) -
+        pairs_before.begin());
+    const bool before_is_nearer =
+        after > begin && target - pairs_before[after - 1] < pairs_before[after] - target;
+    return before_is_nearer ? after - 1 : after;
+  };
+  return {cut(thread), cut(thread + 1)};
 }
 
 void NeighborList::select(std::span<const std::uint8_t> flagged) {
@@ -182,6 +209,7 @@ void NeighborList::select(std::span<const std::uint8_t> flagged) {
     selected_pairs_ += row_selected_[i];
   }
   selected_rows_.resize(std::max(block_count(), 0));
+  selected_block_pairs_.resize(selected_rows_.size());
   for (int b = 0; b < block_count(); ++b)
     list_selected_rows(b);
   list_selected_blocks();
@@ -217,21 +245,24 @@ void NeighborList::update_selection(std::span<const std::uint8_t> flagged,
   std::sort(recount_rows_.begin(), recount_rows_.end());
   recount_rows_.erase(std::unique(recount_rows_.begin(), recount_rows_.end()), recount_rows_.end());
   block_to_list_.assign(block_count(), 0);
-  bool relisted = false;
+  bool recounted = false;
   for (const std::uint32_t i : recount_rows_) {
     const std::uint32_t pairs = selected_in_row(i, flagged);
-    if ((pairs > 0) != (row_selected_[i] > 0)) {
+    if (pairs == row_selected_[i])
+      continue;
+    if ((pairs > 0) != (row_selected_[i] > 0))
       block_to_list_[block_of_[i]] = 1;
-      relisted = true;
-    }
+    selected_block_pairs_[block_of_[i]] += pairs;
+    selected_block_pairs_[block_of_[i]] -= row_selected_[i];
     selected_pairs_ = selected_pairs_ - row_selected_[i] + pairs;
     row_selected_[i] = pairs;
+    recounted = true;
   }
   for (int b = 0; b < block_count(); ++b)
     if (block_to_list_[b] != 0)
       list_selected_rows(b);
-  if (relisted)
-    list_selected_blocks();
+  if (recounted)
+    list_selected_blocks();  // the blocks, or only their pairs, changed
 }
 
 void NeighborList::set_block_axes(int axes) {
@@ -258,6 +289,19 @@ void NeighborList::derive_colours() {
   for (int b = 0; b < block_count(); ++b)
     if (block_start_[b + 1] > block_start_[b])
       colour_blocks_[fill[colour_of(b)]++] = static_cast<std::uint32_t>(b);
+}
+
+void NeighborList::count_colour_pairs() {
+  colour_pairs_before_.assign(colour_blocks_.size() + 1, 0);
+  for (std::size_t k = 0; k < colour_blocks_.size(); ++k) {
+    const std::uint32_t b = colour_blocks_[k];
+    std::uint64_t pairs = 0;
+    for (std::uint32_t q = block_start_[b]; q < block_start_[b + 1]; ++q) {
+      const std::uint32_t i = block_particles_[q];
+      pairs += row_start_[i + 1] - row_start_[i];
+    }
+    colour_pairs_before_[k + 1] = colour_pairs_before_[k] + pairs;
+  }
 }
 
 void NeighborList::build(const ParticleStore& particles, double skin_m,
@@ -297,6 +341,7 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
   clear_selection();
   if (n == 0) {
     derive_colours();  // none
+    count_colour_pairs();
     return;
   }
 
@@ -510,6 +555,7 @@ void NeighborList::build(const ParticleStore& particles, double skin_m,
       std::copy(chunk_partners_[c].begin(), chunk_partners_[c].end(),
                 partner_.begin() + row_start_[c * kChunk]);
   }
+  count_colour_pairs();
   tangential.assign(partner_.size(), Vec3{});
   contact_radius.assign(partner_.size(), 0.0);
 
@@ -566,12 +612,15 @@ void NeighborList::restore(Snapshot snapshot) {
     for (std::uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k)
       block_of_[block_particles_[k]] = static_cast<std::uint32_t>(b);
   derive_colours();
+  count_colour_pairs();
   clear_selection();
 }
 
 void NeighborList::clear_selection() {
   selected_rows_.clear();
+  selected_block_pairs_.clear();
   selected_blocks_.clear();
+  selected_pairs_before_.assign(1, 0);
   selected_colour_start_.fill(0);
   row_selected_.clear();
   selected_pairs_ = 0;

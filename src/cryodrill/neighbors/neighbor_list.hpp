@@ -18,7 +18,10 @@
 //   contributions in an order that depends on the list only, never on the
 //   thread count. With one axis that is the even slabs, then the odd ones;
 //   three give many threads enough blocks to share (docs/speed.md, "Beyond
-//   two cores").
+//   two cores"). Each thread owns a run of each colour's blocks, the same
+//   from pass to pass, so its particles stay in its core's cache; integer
+//   counters hand out the blocks (docs/speed.md, "A bed made by another
+//   code").
 // - Mixed sizes (1.0 and 3.6 mm spheres in the paper): particles are binned
 //   into size levels (radii within a factor 2); each level has its own grid
 //   with cells of 2 r_max(level) + skin, and a particle searches every level's
@@ -47,6 +50,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -62,9 +66,6 @@ class NeighborList {
  public:
   // The colours of the blocks (2 along the rows, 3 along the columns and the layers).
   static constexpr int kColours = 18;
-  // Shares of a colour's blocks per thread: enough for the threads that
-  // finish first to take more.
-  static constexpr int kSharesPerThread = 8;
 
   // The pair passes' default end_block: nothing to do after a block.
   struct NoEndBlock {
@@ -105,22 +106,32 @@ class NeighborList {
                  selected_colour_start_[colour + 1] - selected_colour_start_[colour]);
   }
 
+  // The pairs of the blocks before each block of colour_blocks(), in their
+  // order across the colours (one more entry than blocks: the last is all
+  // pairs); the same for the selection's blocks and their selected pairs.
+  std::span<const std::uint64_t> colour_pairs_before() const { return colour_pairs_before_; }
+  std::span<const std::uint64_t> selected_pairs_before() const { return selected_pairs_before_; }
+
   // Calls visit(i, j, pair_index) for every pair, block by block: the blocks
   // of each colour in parallel, colour after colour, and end_block() after
-  // each block on the thread that visited it. A thread takes share_size()
-  // consecutive blocks of a colour at a time, so that a pass does not pay
-  // for handing out thousands of small blocks one by one; the blocks of one
-  // colour share no particle, so which thread takes which never changes a
-  // sum. Must be called inside an OpenMP parallel region (it uses orphaned
-  // `omp for`); outside one it runs serially.
+  // each block on the thread that visited it. Each thread owns a run of
+  // consecutive blocks of the colour holding about its share of the
+  // colour's pairs (thread_blocks), the same run in every pass, so that it
+  // finds the particles it wrote in the last pass, and in the per-particle
+  // loops cut likewise, in its own core's cache; it takes them one by one
+  // from the front, and once done takes the next of the other runs. The
+  // blocks of one colour share no particle, so which thread takes which
+  // never changes a sum. Must be called by every thread of an OpenMP
+  // parallel region (it waits at barriers); outside one it runs serially.
   template <class Visit, class EndBlock = NoEndBlock>
   void for_each_pair(Visit&& visit, EndBlock&& end_block = {}) const;
 
-  // How many consecutive blocks of one colour a thread takes at a time when
-  // `count` are shared by `threads`: about kSharesPerThread shares each.
-  static int share_size(int count, int threads) {
-    return std::max(1, count / (static_cast<int>(kSharesPerThread) * threads));
-  }
+  // The run of blocks [first, last) of a colour's list [begin, end) that
+  // thread `thread` of `threads` owns: consecutive, each run starting at the
+  // block boundary nearest to thread / threads of the colour's pairs
+  // (`pairs_before[k]`: the pairs of the list's blocks before k).
+  static std::pair<int, int> thread_blocks(std::span<const std::uint64_t> pairs_before, int begin,
+                                           int end, int thread, int threads);
 
   // Selects the pairs with flagged[i] or flagged[j] (one flag per particle).
   // A build clears the selection; select again after it.
@@ -163,9 +174,11 @@ class NeighborList {
   std::vector<std::uint32_t> block_particles_;  // particles of each block, ascending
   std::array<std::uint32_t, 3> block_dims_{0, 1, 1};  // as Snapshot::block_dims
   int block_axes_ = 1;
-  // The blocks by colour (derived from block_dims_, not in the snapshot).
+  // The blocks by colour, and the pairs of the blocks before each in that
+  // list (derived from the blocks and rows, not in the snapshot).
   std::array<std::uint32_t, kColours + 1> colour_start_{};
   std::vector<std::uint32_t> colour_blocks_;
+  std::vector<std::uint64_t> colour_pairs_before_;
   std::vector<Vec3> position_at_build_;
   double skin_ = 0.0;
   std::uint64_t build_count_ = 0;
@@ -181,6 +194,30 @@ class NeighborList {
   // the blocks that hold particles) from the blocks.
   int colour_of(std::uint32_t b) const;
   void derive_colours();
+  // colour_pairs_before_ from the rows.
+  void count_colour_pairs();
+  // visit_block(k) for each block k of a list by colour (colour_start,
+  // pairs_before: the whole list's or the selection's), handed out as
+  // for_each_pair says.
+  template <class VisitBlock>
+  void hand_out_blocks(const std::array<std::uint32_t, kColours + 1>& colour_start,
+                       std::span<const std::uint64_t> pairs_before, VisitBlock&& visit_block) const;
+  // A thread's run of one colour's blocks in the pass under way: the next
+  // block to take (by its owner or, once done, any thread) and its end.
+  struct alignas(64) BlockRun {
+    std::atomic<int> next{0};
+    int end = 0;
+    BlockRun() = default;
+    BlockRun(const BlockRun& other) : next(other.next.load()), end(other.end) {}
+    BlockRun& operator=(const BlockRun& other) {
+      next.store(other.next.load());
+      end = other.end;
+      return *this;
+    }
+  };
+  // [colour * threads + thread], set by each pass (so a list's passes run
+  // one at a time, as the stages run them).
+  mutable std::vector<BlockRun> runs_;
   // No selection, and no transposed list (after a build or a restore).
   void clear_selection();
 
@@ -190,8 +227,10 @@ class NeighborList {
   // block order; the blocks with such rows, by colour; per particle, the
   // pairs of its row it visits.
   std::vector<std::vector<std::uint32_t>> selected_rows_;
+  std::vector<std::uint64_t> selected_block_pairs_;  // per block, the pairs its rows visit
   std::array<std::uint32_t, kColours + 1> selected_colour_start_{};
   std::vector<std::uint32_t> selected_blocks_;
+  std::vector<std::uint64_t> selected_pairs_before_;  // as colour_pairs_before_
   std::vector<std::uint32_t> row_selected_;
   std::size_t selected_pairs_ = 0;
   // The rows each particle is a partner in (made at the first update after a
@@ -209,49 +248,67 @@ class NeighborList {
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> chunk_pairs_;
 };
 
+template <class VisitBlock>
+void NeighborList::hand_out_blocks(const std::array<std::uint32_t, kColours + 1>& colour_start,
+                                   std::span<const std::uint64_t> pairs_before,
+                                   VisitBlock&& visit_block) const {
+  const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+#pragma omp single
+  {
+    runs_.resize(static_cast<std::size_t>(kColours) * threads);
+    for (int colour = 0; colour < kColours; ++colour) {
+      const int begin = static_cast<int>(colour_start[colour]),
+                end = static_cast<int>(colour_start[colour + 1]);
+      for (int t = 0; t < threads; ++t) {
+        const auto [first, last] = begin == end
+                                       ? std::pair(begin, end)
+                                       : thread_blocks(pairs_before, begin, end, t, threads);
+        BlockRun& run = runs_[colour * threads + t];
+        run.next.store(first, std::memory_order_relaxed);
+        run.end = last;
+      }
+    }
+  }  // (every thread waits here until the runs are set)
+  for (int colour = 0; colour < kColours; ++colour) {
+    // (The same on every thread: no barrier for an empty colour.)
+    if (colour_start[colour] == colour_start[colour + 1])
+      continue;
+    // Its own run first, then the next threads'.
+    for (int r = 0; r < threads; ++r) {
+      BlockRun& run = runs_[colour * threads + (thread + r) % threads];
+      for (int k = run.next.fetch_add(1, std::memory_order_relaxed); k < run.end;
+           k = run.next.fetch_add(1, std::memory_order_relaxed))
+        visit_block(k);
+    }
+#pragma omp barrier
+  }
+}
+
 template <class Visit, class EndBlock>
 void NeighborList::for_each_pair(Visit&& visit, EndBlock&& end_block) const {
-  const int threads = omp_get_num_threads();
-  for (int colour = 0; colour < kColours; ++colour) {
-    const int first = static_cast<int>(colour_start_[colour]),
-              last = static_cast<int>(colour_start_[colour + 1]);
-    if (first == last)
-      continue;  // the same on every thread: no barrier for an empty colour
-    const int chunk = share_size(last - first, threads);
-#pragma omp for schedule(dynamic, chunk)
-    for (int k = first; k < last; ++k) {
-      const std::uint32_t b = colour_blocks_[k];
-      for (std::uint32_t q = block_start_[b]; q < block_start_[b + 1]; ++q) {
-        const std::uint32_t i = block_particles_[q];
-        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
-          visit(i, partner_[p], p);
-      }
-      end_block();
+  hand_out_blocks(colour_start_, colour_pairs_before_, [&](int k) {
+    const std::uint32_t b = colour_blocks_[k];
+    for (std::uint32_t q = block_start_[b]; q < block_start_[b + 1]; ++q) {
+      const std::uint32_t i = block_particles_[q];
+      for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+        visit(i, partner_[p], p);
     }
-  }
+    end_block();
+  });
 }
 
 template <class Visit, class EndBlock>
 void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
                                           EndBlock&& end_block) const {
-  const int threads = omp_get_num_threads();
-  for (int colour = 0; colour < kColours; ++colour) {
-    const int first = static_cast<int>(selected_colour_start_[colour]),
-              last = static_cast<int>(selected_colour_start_[colour + 1]);
-    if (first == last)
-      continue;
-    const int chunk = share_size(last - first, threads);
-#pragma omp for schedule(dynamic, chunk)
-    for (int k = first; k < last; ++k) {
-      for (const std::uint32_t i : selected_rows_[selected_blocks_[k]]) {
-        const bool row_flagged = flagged[i] != 0;
-        for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
-          if (row_flagged || flagged[partner_[p]] != 0)
-            visit(i, partner_[p], p);
-      }
-      end_block();
+  hand_out_blocks(selected_colour_start_, selected_pairs_before_, [&](int k) {
+    for (const std::uint32_t i : selected_rows_[selected_blocks_[k]]) {
+      const bool row_flagged = flagged[i] != 0;
+      for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
+        if (row_flagged || flagged[partner_[p]] != 0)
+          visit(i, partner_[p], p);
     }
-  }
+    end_block();
+  });
 }
 
 }  // namespace cryodrill
