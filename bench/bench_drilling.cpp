@@ -264,21 +264,31 @@ int run(const Options& options) {
     fmt::print("config set {}\n", o);
   for (const std::string& o : options.timed_overrides)
     fmt::print("config timed_set {}\n", o);
-  const auto load = [&](const std::vector<std::string>& overrides) {
-    const Scenario loaded = scenario_file.empty()
-                                ? load_scenario_string(demo_scenario_toml(), "demo",
-                                                       std::filesystem::current_path(), overrides)
-                                : load_scenario_file(scenario_file, overrides);
+  const auto read = [&](const std::vector<std::string>& overrides) {
+    Scenario loaded = scenario_file.empty()
+                          ? load_scenario_string(demo_scenario_toml(), "demo",
+                                                 std::filesystem::current_path(), overrides)
+                          : load_scenario_file(scenario_file, overrides);
     if (!loaded.tool)
       throw std::runtime_error("the scenario has no [tool]: bench_drilling needs a drilling run");
-    return with_prepared_sample(loaded, default_sample_cache(), &std::cout);
+    return loaded;
   };
-  const Scenario scenario = load(options.overrides);
+  const Scenario scenario =
+      with_prepared_sample(read(options.overrides), default_sample_cache(), &std::cout);
   std::vector<std::string> timed_overrides = options.overrides;
   timed_overrides.insert(timed_overrides.end(), options.timed_overrides.begin(),
                          options.timed_overrides.end());
-  const Scenario timed_scenario =
-      options.timed_overrides.empty() ? scenario : load(timed_overrides);
+  // The timed steps start from the warm state, so they take the warm
+  // scenario's sample (and its container): a timed key that is part of the
+  // sample's key (simulation.block_axes) would otherwise prepare a sample.
+  const Scenario timed_scenario = [&] {
+    if (options.timed_overrides.empty())
+      return scenario;
+    Scenario timed = read(timed_overrides);
+    timed.sample = scenario.sample;
+    timed.walls = scenario.walls;
+    return timed;
+  }();
   std::vector<Scenario> fields;
   for (const std::filesystem::path& field : options.fields) {
     fmt::print("config field {}\n", field.string());
