@@ -12,9 +12,10 @@
 // `--state FILE` keeps the warm state in a checkpoint: the first run writes
 // it, later ones with the same scenario and warm fraction read it and skip the
 // warm-up (a deep state of the full paper sample takes tens of minutes).
-// `--timed-set` overrides keys for the timed steps only (keys that leave the
-// sample as it is, such as drilling.domain_below_bit_m): one warm state
-// serves the runs with and without the change. `--run-dir DIR` times the
+// `--timed-set` overrides keys for the timed steps only (such as
+// drilling.domain_below_bit_m or simulation.block_axes; the timed steps
+// start from the warm state and its sample): one warm state serves the runs
+// with and without the change. `--run-dir DIR` times the
 // steps from the last checkpoint of a `cryodrill run -o DIR` (its
 // scenario.resolved.toml and checkpoint.ckpt) instead: any depth a run has
 // reached, with no warm-up; a run of several cases (`cryodrill run --field`)
