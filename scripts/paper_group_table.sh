@@ -27,8 +27,9 @@ if [[ ${#cases[@]} -eq 0 ]]; then
   exit 1
 fi
 
-# One line per case and row: case, row, depth and the figures, from its two
-# tables (the same rows: both are written at each output interval).
+# One line per case and row: case, row, the case's torque (N m), depth and the
+# figures, from its two tables (the same rows: both are written at each
+# output interval).
 rows() {
   local name=$1 dir=$group/$1 torque
   torque=$(grep '^torque_nm' "$dir/scenario.resolved.toml" | head -1 | sed 's/.*= *//')
