@@ -125,6 +125,11 @@ class NeighborList {
   // parallel region (it waits at barriers); outside one it runs serially.
   template <class Visit, class EndBlock = NoEndBlock>
   void for_each_pair(Visit&& visit, EndBlock&& end_block = {}) const;
+  // The same pass by rows: visit_row(i, first, partners) for each row, where
+  // pair first + k joins i and partners[k], for a caller that handles a
+  // row's pairs together (the contact stage).
+  template <class VisitRow, class EndBlock = NoEndBlock>
+  void for_each_row(VisitRow&& visit_row, EndBlock&& end_block = {}) const;
 
   // The run of blocks [first, last) of a colour's list [begin, end) that
   // thread `thread` of `threads` owns: consecutive, each run starting at the
@@ -147,6 +152,11 @@ class NeighborList {
   template <class Visit, class EndBlock = NoEndBlock>
   void for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
                               EndBlock&& end_block = {}) const;
+  // As for_each_row, over the rows with a selected pair: every pair of the
+  // row is passed, and the selected ones are all of them where flagged[i],
+  // else those with flagged[partners[k]] (the caller picks them).
+  template <class VisitRow, class EndBlock = NoEndBlock>
+  void for_each_selected_row(VisitRow&& visit_row, EndBlock&& end_block = {}) const;
 
   // The complete list, for checkpoints: restoring a snapshot gives the same
   // pairs in the same order, so a restarted run sums in the same order.
@@ -284,31 +294,50 @@ void NeighborList::hand_out_blocks(const std::array<std::uint32_t, kColours + 1>
   }
 }
 
-template <class Visit, class EndBlock>
-void NeighborList::for_each_pair(Visit&& visit, EndBlock&& end_block) const {
+template <class VisitRow, class EndBlock>
+void NeighborList::for_each_row(VisitRow&& visit_row, EndBlock&& end_block) const {
   hand_out_blocks(colour_start_, colour_pairs_before_, [&](int k) {
     const std::uint32_t b = colour_blocks_[k];
     for (std::uint32_t q = block_start_[b]; q < block_start_[b + 1]; ++q) {
       const std::uint32_t i = block_particles_[q];
-      for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
-        visit(i, partner_[p], p);
+      visit_row(i, row_start_[i],
+                std::span(partner_).subspan(row_start_[i], row_start_[i + 1] - row_start_[i]));
     }
     end_block();
   });
 }
 
+template <class VisitRow, class EndBlock>
+void NeighborList::for_each_selected_row(VisitRow&& visit_row, EndBlock&& end_block) const {
+  hand_out_blocks(selected_colour_start_, selected_pairs_before_, [&](int k) {
+    for (const std::uint32_t i : selected_rows_[selected_blocks_[k]])
+      visit_row(i, row_start_[i],
+                std::span(partner_).subspan(row_start_[i], row_start_[i + 1] - row_start_[i]));
+    end_block();
+  });
+}
+
+template <class Visit, class EndBlock>
+void NeighborList::for_each_pair(Visit&& visit, EndBlock&& end_block) const {
+  for_each_row(
+      [&](std::uint32_t i, std::uint32_t first, std::span<const std::uint32_t> partners) {
+        for (std::uint32_t k = 0; k < partners.size(); ++k)
+          visit(i, partners[k], first + k);
+      },
+      end_block);
+}
+
 template <class Visit, class EndBlock>
 void NeighborList::for_each_selected_pair(std::span<const std::uint8_t> flagged, Visit&& visit,
                                           EndBlock&& end_block) const {
-  hand_out_blocks(selected_colour_start_, selected_pairs_before_, [&](int k) {
-    for (const std::uint32_t i : selected_rows_[selected_blocks_[k]]) {
-      const bool row_flagged = flagged[i] != 0;
-      for (std::uint32_t p = row_start_[i]; p < row_start_[i + 1]; ++p)
-        if (row_flagged || flagged[partner_[p]] != 0)
-          visit(i, partner_[p], p);
-    }
-    end_block();
-  });
+  for_each_selected_row(
+      [&](std::uint32_t i, std::uint32_t first, std::span<const std::uint32_t> partners) {
+        const bool row_flagged = flagged[i] != 0;
+        for (std::uint32_t k = 0; k < partners.size(); ++k)
+          if (row_flagged || flagged[partners[k]] != 0)
+            visit(i, partners[k], first + k);
+      },
+      end_block);
 }
 
 }  // namespace cryodrill

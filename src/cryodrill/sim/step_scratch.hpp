@@ -157,6 +157,18 @@ struct PairBatch {
   std::array<std::uint32_t, ContactBatch::kCapacity> first, second, pair;
   std::array<bool, ContactBatch::kCapacity> move_first, move_second;
   std::array<double, ContactBatch::kCapacity> arm_first, arm_second;  // m, centre to contact
+
+  // A block's pairs sorted by the distance test before any reaches the
+  // batch, so that "touching or not" is a count, not a branch: the touching
+  // ones in list order, and the pairs found apart (their state to clear).
+  // Each holds its first `*_count` entries; the vectors only grow.
+  struct Touching {
+    std::uint32_t first, second, pair;
+  };
+  std::vector<Touching> touching;
+  std::vector<std::uint32_t> apart;
+  std::vector<std::uint32_t> selected;  // a row's selected partners, by position in the row
+  std::size_t touching_count = 0, apart_count = 0;
 };
 
 // Per particle, of the heat stage.
