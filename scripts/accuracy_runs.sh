@@ -18,7 +18,8 @@
 # g1e7_s15           1.5  0.4                          on        1e7
 # g1e7_s1            1    0.4                          on        1e7
 # s3_nodomain        3    0.4                          on        4e7   no dynamic domain
-#   (the paper's sec. 4.1: what the domain saves and changes; against s3_step04_sleep)
+#   (the paper's sec. 4.1: what the domain saves and changes; against s3_step04_sleep,
+#   or the S = 3 group's air_3wt, which has the same settings; docs/speed.md)
 # G = 1e7 conducts as 4e7 (conduction_shear_modulus_pa) with k 29.9 W/mK, the k
 # that gives its own sample the case's ETC (docs/etc.md: 0.554 / 0.01850); its
 # sample is prepared on the first such run (15 min). Options after RUN_ROOT go
@@ -26,7 +27,7 @@
 set -euo pipefail
 
 if [[ $# -lt 2 ]]; then
-  sed -n '2,25p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 name=$1
