@@ -248,6 +248,58 @@ TEST(ToolContact, KeptCandidatesFollowASphereAcrossATurningTool) {
                                   on_wall.particles().position[0].z, 1e-12));
 }
 
+TEST(ToolContact, ToolRaisedInSmallStepsMeetsAFloatingSphereAsAWallDoes) {
+  // A sphere floats without gravity 1 mm above a flat tool, which rises at
+  // 0.05 m/s, and beside it a plane wall rising the same way. The sphere
+  // never moves before the tool reaches it, so the pair list is never built
+  // again: the contact stage must notice that the tool itself came near
+  // (it skips particles far from the tool until it has moved half a skin;
+  // sim/step_scratch.hpp, ToolNearList). Then the tool lifts the sphere as
+  // the wall does: the same law on the same overlap, equal to round-off
+  // (1e-12) at every step; a missed contact would let the tool pass through.
+  const double speed = 0.05, start_height = 0.0, gap = 1.0e-3;
+  MaterialTable materials = test::soil_and_steel({0.5, 0.5, 0.0});
+  const Vec3 center = {0.3e-3, -0.2e-3, start_height + kRadius + gap};
+  const auto floating_sphere = [&](std::vector<Wall> walls) {
+    ParticleStore p;
+    p.add(materials, 0, kRadius, center, 100.0);
+    SimulationConfig config;
+    config.gravity_m_s2 = {};
+    return Simulation(materials, std::move(p), std::move(walls), config);
+  };
+  Wall rising = test::floor_wall(1, std::nullopt, start_height);
+  rising.velocity = {0.0, 0.0, speed};
+  Simulation on_wall = floating_sphere({rising});
+  Simulation on_tool = floating_sphere({});
+  ToolPose pose;
+  pose.tip_height_m = start_height;
+  pose.feed_velocity_m_s = speed;
+  ToolBody tool(flat_square(2.0e-3), 1);
+  tool.pose = pose;
+  on_tool.set_tool(std::move(tool));
+  ASSERT_GT(gap, 4.0 * on_tool.skin());  // the sphere starts outside the near list
+  ASSERT_LT(speed * on_tool.time_step(), 0.01 * on_tool.skin());
+
+  const double contact_time = gap / speed;
+  int touching_steps = 0;
+  while (on_tool.time() < contact_time + 0.002) {
+    const double height = start_height + speed * (on_tool.time() + on_tool.time_step());
+    pose.tip_height_m = height;
+    on_tool.set_tool_pose(pose);
+    on_wall.mutable_walls()[0].point.z = height;
+    on_wall.step();
+    on_tool.step();
+    const double wall_force = on_wall.particles().force[0].z;
+    ASSERT_LE(std::abs(on_tool.particles().force[0].z - wall_force), 1e-12 * std::abs(wall_force))
+        << "t = " << on_tool.time();
+    touching_steps += wall_force > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(touching_steps, 10);
+  EXPECT_GT(on_tool.particles().velocity[0].z, speed);  // lifted, and thrown (e = 0.5)
+  EXPECT_TRUE(test::near_relative(on_tool.particles().velocity[0].z,
+                                  on_wall.particles().velocity[0].z, 1e-12));
+}
+
 TEST(ToolContact, ContactHistoryFollowsTheParticleThroughReordering) {
   // The sphere of the spinning-disc test, run past the end of slipping (so a
   // static spring holds it), alone and beside 2,100 spheres that fly as one

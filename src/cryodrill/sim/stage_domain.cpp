@@ -11,25 +11,21 @@
 namespace cryodrill {
 namespace {
 
-// Rest: zero velocities and accumulators, empty tool slots and reaction share.
-void bring_to_rest(std::size_t i, const ToolBody* tool, SimulationState& state,
-                   StepScratch& scratch) {
+// Rest: zero velocities and accumulators, empty tool slots.
+void bring_to_rest(std::size_t i, const ToolBody* tool, SimulationState& state) {
   ParticleStore& p = state.particles;
   p.velocity[i] = Vec3{};
   p.angular_velocity[i] = Vec3{};
   p.force[i] = Vec3{};
   p.torque[i] = Vec3{};
-  if (tool) {
+  if (tool)
     for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot)
       state.tool_contacts.clear_slot(slot);
-    scratch.tool.reaction_force[i] = Vec3{};
-    scratch.tool.reaction_torque[i] = Vec3{};
-  }
 }
 
 // Below the floor: at rest, not asleep.
 void freeze(std::size_t i, const ToolBody* tool, SimulationState& state, StepScratch& scratch) {
-  bring_to_rest(i, tool, state, scratch);
+  bring_to_rest(i, tool, state);
   scratch.active.frozen[i] = 1;
   scratch.active.moving[i] = 0;
   if (state.sleep.enabled()) {
@@ -42,10 +38,7 @@ void freeze(std::size_t i, const ToolBody* tool, SimulationState& state, StepScr
 // the tool's bounding cylinder.
 bool near_tool(const ToolBody& tool, const ToolFrame& frame, const Vec3& center, double radius,
                double margin) {
-  const Vec3 c = frame.to_tool(center);
-  const double reach = tool.bounding_radius_m() + radius + margin;
-  return c.x * c.x + c.y * c.y <= reach * reach && c.z >= tool.min_z_m() - radius - margin &&
-         c.z <= tool.max_z_m() + radius + margin;
+  return tool.within_reach(frame.to_tool(center), radius, margin);
 }
 
 // Adds the sleepers within the tool's reach of its axis to the watch list.
@@ -239,7 +232,7 @@ void update_sleep(const SimulationModel& model, const ToolBody* tool, Simulation
     } else if (++sleep.rest_steps[i] >= model.sleep_after_steps) {
       sleep.asleep[i] = 1;
       active.moving[i] = 0;
-      bring_to_rest(i, tool, state, scratch);
+      bring_to_rest(i, tool, state);
     }
   });
   std::vector<std::uint32_t>& fell_asleep = active.fell_asleep;

@@ -50,6 +50,7 @@ void rebuild_neighbors(const SimulationModel& model, const ToolBody* tool, Simul
   if (tool) {
     state.tool_contacts.permute(order);
     scratch.tool.candidates.assign(order.size(), ToolCandidates{});  // kept by the old indices
+    scratch.tool.near.forget();                                      // likewise
   }
   neighbors.build(state.particles, model.skin_m, &order);
   active.refresh(neighbors);

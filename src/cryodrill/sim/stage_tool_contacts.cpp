@@ -14,20 +14,58 @@
 namespace cryodrill {
 namespace {
 
+bool has_tool_contact(const ToolContacts& slots, std::size_t i) {
+  for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot)
+    if (norm2(slots.normal[slot]) > 0.0)
+      return true;
+  return false;
+}
+
+// Makes the near list (sim/step_scratch.hpp) again when the neighbour list
+// has been built since, or the tool's frame has moved half a skin.
+void update_near_list(const SimulationModel& model, const ToolBody& tool, const ToolFrame& frame,
+                      const SimulationState& state, ToolNearList& near) {
+  const double skin = model.skin_m;
+  const std::uint64_t build = state.neighbors.build_count();
+  if (near.neighbor_build == build && norm2(frame.origin - near.origin) <= 0.25 * skin * skin)
+    return;
+  const ParticleStore& p = state.particles;
+  const ToolContacts& slots = state.tool_contacts;
+  // A particle with a contact in its slots is kept whatever its distance.
+  // Once listed, only the old list's particles can have one; none should
+  // (a particle's slots are emptied when it moves out of reach, or stops).
+  const bool anew = near.neighbor_build == ToolNearList::kNever;
+  std::vector<std::uint32_t> old = std::move(near.particles);
+  near.particles.clear();
+  const double margin = ToolNearList::kMargin * skin;
+  std::size_t old_k = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    bool in_old = false;
+    if (!anew && old_k < old.size() && old[old_k] == i) {
+      in_old = true;
+      ++old_k;
+    }
+    if (tool.within_reach(frame.to_tool(p.position[i]), p.radius[i], margin) ||
+        ((anew || in_old) && has_tool_contact(slots, i)))
+      near.particles.push_back(i);
+  }
+  near.neighbor_build = build;
+  near.origin = frame.origin;
+}
+
 // Tool contacts of particle i into its accumulators, slots and share of the
 // reaction (each particle writes only itself).
 void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, const ToolBody& tool,
                                 const ToolFrame& frame, ParticleStore& p, ToolContacts& slots,
-                                ToolScratch& scratch, ToolScratch::PerThread& buffers) {
+                                ToolCandidates& kept, Vec3& reaction_force, Vec3& reaction_torque,
+                                ToolScratch::PerThread& buffers) {
   const double radius = p.radius[i];
-  scratch.reaction_force[i] = Vec3{};
-  scratch.reaction_torque[i] = Vec3{};
+  reaction_force = Vec3{};
+  reaction_torque = Vec3{};
 
-  // Bounding cylinder first: most particles are far from the tool.
+  // Bounding cylinder first: many particles of the near list do not reach it.
   const Vec3 center = frame.to_tool(p.position[i]);
-  const double reach = tool.bounding_radius_m() + radius;
-  if (center.x * center.x + center.y * center.y > reach * reach ||
-      center.z < tool.min_z_m() - radius || center.z > tool.max_z_m() + radius) {
+  if (!tool.within_reach(center, radius, 0.0)) {
     for (std::size_t slot = i * kToolSlots; slot < (i + 1) * kToolSlots; ++slot)
       if (norm2(slots.normal[slot]) > 0.0)
         slots.clear_slot(slot);
@@ -38,7 +76,6 @@ void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, con
   // (tool/tool_contact_slots.hpp); slots no contact takes are reset. The
   // candidate triangles are those kept for the particle while its centre
   // stays near where they were found, else found afresh (and kept).
-  ToolCandidates& kept = scratch.candidates[i];
   const double margin = ToolCandidates::kMargin * model.skin_m;
   const double reuse = ToolCandidates::kReuse * margin;
   std::span<const std::uint32_t> candidates;
@@ -88,8 +125,8 @@ void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, con
 
     // The tool receives the opposite force at the contact point and the
     // opposite rolling torque; moments about the axis point at tip height.
-    scratch.reaction_force[i] -= r.force;
-    scratch.reaction_torque[i] -= cross(point - frame.origin, r.force) + r.rolling_torque;
+    reaction_force -= r.force;
+    reaction_torque -= cross(point - frame.origin, r.force) + r.rolling_torque;
 
     if (match.slot >= 0) {
       const std::size_t slot = base + match.slot;
@@ -110,23 +147,41 @@ void add_tool_contacts(const SimulationModel& model, const ToolBody& tool, Simul
   const auto threads = static_cast<std::size_t>(omp_get_max_threads());
   if (buffers.per_thread.size() < threads)
     buffers.per_thread.resize(threads);
-  const ActiveSet& active = scratch.active;
-#pragma omp parallel if (active.active_count >= kParallelMinParticles)
-  for_each_moving_balanced(active, [&](std::size_t i) {
-    add_particle_tool_contacts(i, model, tool, frame, state.particles, state.tool_contacts, buffers,
-                               buffers.per_thread[omp_get_thread_num()]);
-  });
 
-  // The tool's reaction, summed in particle order over the moving particles
-  // (a still one's reaction is zero).
-  ToolContacts& contacts = state.tool_contacts;
-  contacts.force = Vec3{};
-  contacts.torque = Vec3{};
-  for (std::size_t k = 0; k < active.count(); ++k) {
-    const std::size_t i = active.at(k);
-    contacts.force += buffers.reaction_force[i];
-    contacts.torque += buffers.reaction_torque[i];
+  // Only the moving particles of the near list can touch the tool; the
+  // others' slots are empty and stay so.
+  update_near_list(model, tool, frame, state, buffers.near);
+  const std::vector<std::uint8_t>& moving = scratch.active.moving;
+  std::vector<std::uint32_t>& visited = buffers.visited;
+  visited.clear();
+  for (std::uint32_t i : buffers.near.particles)
+    if (moving[i] != 0)
+      visited.push_back(i);
+  const std::size_t count = visited.size();
+  buffers.reaction_force.resize(count);
+  buffers.reaction_torque.resize(count);
+
+  // The tool's contacts near its axis lie together in the store: chunks to
+  // whichever thread is free.
+  constexpr int kChunk = 64;
+#pragma omp parallel for schedule(dynamic, kChunk) if (count >= kParallelMinParticles)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = visited[k];
+    add_particle_tool_contacts(i, model, tool, frame, state.particles, state.tool_contacts,
+                               buffers.candidates[i], buffers.reaction_force[k],
+                               buffers.reaction_torque[k],
+                               buffers.per_thread[omp_get_thread_num()]);
   }
+
+  // The tool's reaction, summed in particle order (the other moving
+  // particles' shares would be zeros, which change no sum).
+  Vec3 force{}, torque{};
+  for (std::size_t k = 0; k < count; ++k) {
+    force += buffers.reaction_force[k];
+    torque += buffers.reaction_torque[k];
+  }
+  state.tool_contacts.force = force;
+  state.tool_contacts.torque = torque;
 }
 
 }  // namespace cryodrill

@@ -70,8 +70,10 @@ void ActiveSet::sort_frozen(const std::vector<Vec3>& position) {
 }
 
 void ToolScratch::reset(std::size_t particles) {
-  reaction_force.assign(particles, Vec3{});
-  reaction_torque.assign(particles, Vec3{});
+  near.forget();
+  visited.clear();
+  reaction_force.clear();
+  reaction_torque.clear();
   slot_heat.assign(particles * kToolSlots, 0.0);
   candidates.assign(particles, ToolCandidates{});
 }

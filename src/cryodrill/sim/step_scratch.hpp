@@ -63,23 +63,12 @@ struct ActiveSet {
   void sort_frozen(const std::vector<Vec3>& position);
 };
 
-// Calls body(i) for every integrated particle, as an orphaned `omp for`: in
-// equal shares per thread, or, for work that only some particles have (the
-// tool's contacts: those near it, which lie together in the store), in
-// chunks handed to whichever thread is free.
+// Calls body(i) for every integrated particle, as an orphaned `omp for`, in
+// equal shares per thread.
 template <class Body>
 void for_each_moving(const ActiveSet& active, Body&& body) {
   const std::size_t count = active.count();
 #pragma omp for schedule(static)
-  for (std::size_t k = 0; k < count; ++k)
-    body(active.at(k));
-}
-
-template <class Body>
-void for_each_moving_balanced(const ActiveSet& active, Body&& body) {
-  constexpr int kChunk = 64;
-  const std::size_t count = active.count();
-#pragma omp for schedule(dynamic, kChunk)
   for (std::size_t k = 0; k < count; ++k)
     body(active.at(k));
 }
@@ -128,20 +117,41 @@ struct ToolCandidates {
   std::array<std::uint32_t, kCapacity> triangles;
 };
 
-// The tool stages' buffers (all empty without a tool): each particle's share
-// of the reaction (contact stage) and each slot's heat flow into the particle
-// (heat stage), summed serially in particle order; the kept candidates per
-// particle; one set of search buffers per thread (reused, so warm steps do
-// not allocate).
+// The particles that can reach the tool's bounding cylinder before the list
+// is made again, ascending: those within kMargin skins of it, and any whose
+// tool slots are not all empty. It is made again after every build of the
+// neighbour list and when the tool's frame has moved half a skin since. In
+// between a particle moves at most a skin (half a skin either side of where
+// the neighbour list was built) and the tool half a skin, so a particle left
+// out cannot touch the tool, and its slots stay empty: the contact stage
+// need not look at it. Forgotten on a renumbering or a restore.
+struct ToolNearList {
+  static constexpr double kMargin = 2.0;  // skins: 1.5 of motion, and room for round-off
+  static constexpr std::uint64_t kNever = ~std::uint64_t{0};
+  std::vector<std::uint32_t> particles;
+  std::uint64_t neighbor_build = kNever;  // the neighbour list's build_count it was made at
+  Vec3 origin;                            // m, the tool frame's origin then
+
+  void forget() { neighbor_build = kNever; }
+};
+
+// The tool stages' buffers (all empty without a tool): the near list; the
+// moving particles of it that the contact stage visits, with each one's
+// share of the reaction, summed serially in particle order; each slot's
+// heat flow into the particle (heat stage), likewise; the kept candidates
+// per particle; one set of search buffers per thread (reused, so warm steps
+// do not allocate).
 struct ToolScratch {
   struct PerThread {
     std::vector<std::uint32_t> candidates;
     std::vector<MeshContact> contacts;
     std::vector<ToolSlotMatch> matches;
   };
-  std::vector<Vec3> reaction_force;   // N, per particle
-  std::vector<Vec3> reaction_torque;  // N m, per particle
-  std::vector<double> slot_heat;      // W, per slot
+  ToolNearList near;
+  std::vector<std::uint32_t> visited;  // the near list's moving particles, ascending
+  std::vector<Vec3> reaction_force;    // N, per visited particle
+  std::vector<Vec3> reaction_torque;   // N m, per visited particle
+  std::vector<double> slot_heat;       // W, per slot
   std::vector<ToolCandidates> candidates;
   std::vector<PerThread> per_thread;
 

@@ -89,6 +89,14 @@ class ToolBody {
   double bounding_radius_m() const { return bounding_radius_; }
   double min_z_m() const { return min_z_; }
   double max_z_m() const { return max_z_; }
+  // Whether a sphere of `radius` centred at `center` (tool frame) comes
+  // within `margin` of the bounding cylinder: only then can it touch the mesh
+  // (margin 0).
+  bool within_reach(const Vec3& center, double radius, double margin) const {
+    const double reach = bounding_radius_ + radius + margin;
+    return center.x * center.x + center.y * center.y <= reach * reach &&
+           center.z >= min_z_ - radius - margin && center.z <= max_z_ + radius + margin;
+  }
 
   // The rod element holding height `height_above_tip_m` (tool-frame z),
   // clamped to the rod: ToolRod::element_at's rule.
