@@ -86,14 +86,17 @@ void run_command(const RunArguments& args) {
 struct ResumeArguments {
   std::string run_dir;
   int threads = 0;
-  std::optional<double> depth_mm;  // drill deeper than the run's drilling.depth_mm
+  std::optional<double> depth_mm;   // drill deeper than the run's drilling.depth_mm
+  std::optional<double> stop_at_s;  // run on past the run's drilling.stop_at_s
 };
 
 void resume_command(const ResumeArguments& args) {
   if (args.threads > 0)
     omp_set_num_threads(args.threads);
   const RunOptions options = run_options(args.run_dir);
-  print_report(args.depth_mm ? deepen_run(options, *args.depth_mm) : resume_run(options),
+  print_report(args.depth_mm    ? deepen_run(options, *args.depth_mm)
+               : args.stop_at_s ? run_on_to(options, *args.stop_at_s)
+                                : resume_run(options),
                args.run_dir);
 }
 
@@ -148,6 +151,13 @@ void add_run_commands(CLI::App& app) {
                    "Drill on to this depth below the start (mm): a finished or stopped drilling "
                    "run continues as if its drilling.depth_mm had been this")
       ->check(CLI::PositiveNumber);
+  resume
+      ->add_option("--stop-at-s", resume_args->stop_at_s,
+                   "Run on to this run time (s): a drilling run that ended or stopped at its "
+                   "drilling.stop_at_s continues as if its stop_at_s had been this (0: to the end "
+                   "of the drilling)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes("--depth-mm");
   resume->callback([resume_args] { resume_command(*resume_args); });
 
   auto check_args = std::make_shared<RunArguments>();

@@ -1,6 +1,7 @@
 // Drilling a run deeper (cryodrill resume --depth-mm): a run to 1.0 mm,
 // stopped or finished, drilled on to 1.5 mm, ends with the files of the run
-// to 1.5 mm, byte for byte.
+// to 1.5 mm, byte for byte; and running one on past its stop time
+// (--stop-at-s) likewise.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -122,6 +123,55 @@ TEST(Deepen, WhatCannotBeDrilledDeeperIsRefusedWithItsCause) {
   ASSERT_TRUE(run_scenario(load_scenario_file(base / "dwell.toml"), dwell_stop).stopped);
   EXPECT_NE(refusal(dwelling, 2.0).find("drilling.keep_going_s = 0.02 s"), std::string::npos)
       << refusal(dwelling, 2.0);
+}
+
+// A run to 1.0 mm that ends at drilling.stop_at_s = 0.04 s, run on to 0.07 s
+// (cryodrill resume --stop-at-s), ends with the files of the run stopped at
+// 0.07 s from the start, byte for byte: it goes on from the checkpoint taken
+// where it ended.
+TEST(RunOn, ARunEndedAtItsStopTimeRunOnGivesTheLaterStopsFiles) {
+  const fs::path base = test::scratch_dir("run_on");
+  omp_set_num_threads(2);
+  const auto stopping_at = [&](const char* name, double stop_at_s) {
+    const fs::path dir = base / name;
+    Scenario scenario = drilling_to(dir, 1.0);
+    scenario.tool->stop_at_s = stop_at_s;
+    EXPECT_FALSE(run_scenario(scenario, into(dir / "run")).stopped);
+    return dir / "run";
+  };
+  const fs::path later = stopping_at("later", 0.07);
+  const fs::path run = stopping_at("earlier", 0.04);
+  ASSERT_TRUE(fs::exists(run / "checkpoint.ckpt")) << "a run ended at stop_at_s keeps its state";
+  ASSERT_FALSE(run_on_to(into(run), 0.07).stopped);
+  const std::string resolved = test::read_text(run / "scenario.resolved.toml");
+  EXPECT_NE(resolved.find("\nstop_at_s = 0.07\n"), std::string::npos);
+  for (const char* file :
+       {"particles_final.csv", "timeseries.csv", "drilling.csv", "tool_thermal.csv",
+        "tool_elements.csv", "energy.csv", "soil.csv", "particles.pvd"})
+    EXPECT_EQ(test::read_text(run / file), test::read_text(later / file)) << file;
+  const auto drilling_summary = [](const fs::path& dir) {
+    return nlohmann::json::parse(test::read_text(dir / "summary.json")).at("drilling");
+  };
+  EXPECT_EQ(drilling_summary(run), drilling_summary(later));
+
+  // Running on needs a later time, and a run with a stop time.
+  const auto refusal = [](const fs::path& dir, double stop_at_s) -> std::string {
+    try {
+      run_on_to(into(dir), stop_at_s);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "no refusal";
+  };
+  EXPECT_NE(refusal(run, 0.05).find("0.05 s is not after the run's stop_at_s = 0.07 s"),
+            std::string::npos)
+      << refusal(run, 0.05);
+  const fs::path whole = base / "whole";
+  RunOptions stop_early = into(whole / "run");
+  stop_early.should_stop = [calls = 0]() mutable { return ++calls == 50; };
+  ASSERT_TRUE(run_scenario(drilling_to(whole, 1.0), stop_early).stopped);
+  EXPECT_NE(refusal(whole / "run", 0.5).find("has no drilling.stop_at_s"), std::string::npos)
+      << refusal(whole / "run", 0.5);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -413,6 +414,7 @@ class RunSession {
   TimeScale scale_;                 // simulation.time_scale
   double start_time_ = 0.0;         // the simulation's time at the run's start
   double end_s_ = 0.0;              // physical time at which the run ends
+  bool ends_at_stop_time_ = false;  // at drilling.stop_at_s, before the drilling's end
   std::optional<FlowRegime> flow_;  // at the tool, for a drilling run
 
   LoopState loop_;
@@ -504,8 +506,10 @@ void RunSession::build(const std::optional<SimulationSnapshot>& resumed, const j
   end_s_ = lead().simulation.duration_s;
   if (drilling_) {
     end_s_ = scale_.physical_time_s(drilling_->end_time_s());
-    if (lead().tool->stop_at_s > 0.0)
-      end_s_ = std::min(end_s_, lead().tool->stop_at_s);
+    const double stop_at_s = lead().tool->stop_at_s;
+    ends_at_stop_time_ = stop_at_s > 0.0 && stop_at_s < end_s_;
+    if (ends_at_stop_time_)
+      end_s_ = stop_at_s;
   }
 }
 
@@ -572,10 +576,15 @@ RunReport RunSession::run() {
     for (CaseOutput& c : cases_)
       if (!c.finished)
         write_outputs_due(c);
-    // A case ends at its own step: the step its run alone would end at.
+    // A case ends at its own step: the step its run alone would end at. A
+    // run that ends at its stop_at_s first takes its checkpoint there, as a
+    // clean stop would, to be run on from (run_on_to).
     for (CaseOutput& c : cases_)
-      if (!c.finished && case_done(c))
+      if (!c.finished && case_done(c)) {
+        if (ends_at_stop_time_ && !any_finished())
+          save_checkpoint();
         finish_case(c);
+      }
     const double wall = omp_get_wtime();
     output_seconds_ += wall - output_start;
     progress_->measure(wall, sim().step_count() - session_first_step_, moving_steps_);
@@ -975,48 +984,86 @@ RunReport resume_run(const RunOptions& options) {
   return RunSession(cases, options, std::move(c.snapshot), c.driver_state).run();
 }
 
-RunReport deepen_run(const RunOptions& options, double depth_mm) {
+namespace {
+
+// Continues the run in `dir` as if its resolved scenario had had `setting`
+// (a --set KEY=VALUE) from the start: the checkpoint is re-labelled for the
+// new settings and the resolved scenario rewritten, then the run resumes.
+// `refuse` throws with the reason.
+RunReport continue_with_setting(const RunOptions& options, const std::string& setting,
+                                const std::function<void(const std::string&)>& refuse) {
   const std::filesystem::path& dir = options.output_dir;
   const std::filesystem::path resolved = dir / "scenario.resolved.toml";
-  const Scenario shallow = load_scenario_file(resolved);
-  const auto refuse = [&](const std::string& why) {
-    throw ScenarioError(fmt::format("{}: cannot drill deeper: {}", resolved.string(), why));
+  const Scenario before = load_scenario_file(resolved);
+  // Loaded as any scenario with this --set is, so a value the sample or a
+  // torque history cannot take is refused with its key.
+  const Scenario after = load_scenario_file(resolved, {setting});
+
+  // The checkpoint belongs to the old settings, or already to the new ones
+  // when an earlier continuation stopped between its two writes below.
+  CheckpointHeader header;
+  SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
+  if (json::parse(header.driver_state).contains("fields"))
+    refuse("it carries further thermal fields (several cases), which this does not take");
+  const std::uint64_t after_hash = run_settings_hash(after);
+  if (header.settings_hash != after_hash) {
+    if (header.settings_hash != run_settings_hash(before))
+      throw CheckpointError(fmt::format("{}: written for other settings than {}",
+                                        (dir / "checkpoint.ckpt").string(), resolved.string()));
+    header.settings_hash = after_hash;
+    write_checkpoint(dir / "checkpoint.ckpt", header, snapshot);
+  }
+  write_file_atomically(resolved, resolved_toml(after));
+  std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
+  return RunSession({{after, dir}}, options, std::move(snapshot), header.driver_state).run();
+}
+
+// The resolved scenario of a run to continue, and a refusal naming it.
+struct RunToContinue {
+  std::filesystem::path resolved;
+  Scenario scenario;
+  std::function<void(const std::string&)> refuse;
+};
+
+RunToContinue run_to_continue(const RunOptions& options, const char* what) {
+  RunToContinue run;
+  run.resolved = options.output_dir / "scenario.resolved.toml";
+  run.scenario = load_scenario_file(run.resolved);
+  run.refuse = [file = run.resolved.string(), what](const std::string& why) {
+    throw ScenarioError(fmt::format("{}: cannot {}: {}", file, what, why));
   };
-  if (!shallow.tool)
-    refuse("not a drilling run");
-  const DrillingSettings& drive = shallow.tool->drive;
+  if (!run.scenario.tool)
+    run.refuse("not a drilling run");
+  return run;
+}
+
+}  // namespace
+
+RunReport deepen_run(const RunOptions& options, double depth_mm) {
+  const RunToContinue run = run_to_continue(options, "drill deeper");
+  const DrillingSettings& drive = run.scenario.tool->drive;
   if (drive.final_tip_height_m)
-    refuse("the run ends at drilling.final_tip_height_m; deepening sets drilling.depth_mm");
+    run.refuse("the run ends at drilling.final_tip_height_m; deepening sets drilling.depth_mm");
   if (drive.keep_going_s > 0.0)
-    refuse(
+    run.refuse(
         fmt::format("the tool turns at its final depth for drilling.keep_going_s = {} s, "
                     "which a deeper run would not",
                     drive.keep_going_s));
   if (!(depth_mm >= 1e3 * drive.final_depth_m))
-    refuse(fmt::format("{} mm is not below the run's depth_mm = {} mm", depth_mm,
-                       1e3 * drive.final_depth_m));
-  // Loaded as any scenario with this --set is, so a depth the sample or a
-  // torque history cannot take is refused with its key.
-  const Scenario deep =
-      load_scenario_file(resolved, {fmt::format("drilling.depth_mm={}", depth_mm)});
+    run.refuse(fmt::format("{} mm is not below the run's depth_mm = {} mm", depth_mm,
+                           1e3 * drive.final_depth_m));
+  return continue_with_setting(options, fmt::format("drilling.depth_mm={}", depth_mm), run.refuse);
+}
 
-  // The checkpoint belongs to the shallow settings, or already to the deep
-  // ones when an earlier deepening stopped between its two writes below.
-  CheckpointHeader header;
-  SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
-  if (json::parse(header.driver_state).contains("fields"))
-    refuse("it carries further thermal fields (several cases), which deepening does not take");
-  const std::uint64_t deep_hash = run_settings_hash(deep);
-  if (header.settings_hash != deep_hash) {
-    if (header.settings_hash != run_settings_hash(shallow))
-      throw CheckpointError(fmt::format("{}: written for other settings than {}",
-                                        (dir / "checkpoint.ckpt").string(), resolved.string()));
-    header.settings_hash = deep_hash;
-    write_checkpoint(dir / "checkpoint.ckpt", header, snapshot);
-  }
-  write_file_atomically(resolved, resolved_toml(deep));
-  std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
-  return RunSession({{deep, dir}}, options, std::move(snapshot), header.driver_state).run();
+RunReport run_on_to(const RunOptions& options, double stop_at_s) {
+  const RunToContinue run = run_to_continue(options, "run on");
+  const double stop = run.scenario.tool->stop_at_s;
+  if (stop == 0.0)
+    run.refuse("the run has no drilling.stop_at_s: it runs to the end of the drilling");
+  if (stop_at_s != 0.0 && !(stop_at_s > stop))
+    run.refuse(fmt::format("{} s is not after the run's stop_at_s = {} s", stop_at_s, stop));
+  return continue_with_setting(options, fmt::format("drilling.stop_at_s={}", stop_at_s),
+                               run.refuse);
 }
 
 }  // namespace cryodrill

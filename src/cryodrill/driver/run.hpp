@@ -6,9 +6,11 @@
 //   particles.pvd + snapshots/particles_NNNNN.vtu (and tool_NNNNN.vtu)
 //   summary.json            final and peak figures, energy balance, wall time
 //   checkpoint.ckpt         every output.checkpoint_every_wall_s, at a clean
-//                           stop and at a drilling run's last heat update
-//                           before its feed ends; resume_run() continues from
-//                           it, deepen_run() drills on from it
+//                           stop, at a drilling run's last heat update
+//                           before its feed ends and where it ends at its
+//                           drilling.stop_at_s; resume_run() continues from
+//                           it, deepen_run() drills on from it and
+//                           run_on_to() runs on past a stop_at_s
 //   progress.txt            the progress lines (each 5 % and each
 //                           output.progress_every_wall_s), appended
 //   status.json             the last of them and where the run stands,
@@ -94,6 +96,15 @@ RunReport resume_run(const RunOptions& options);
 // that is not drilling, ends at final_tip_height_m, dwells (keep_going_s),
 // or a depth above its own.
 RunReport deepen_run(const RunOptions& options, double depth_mm);
+
+// Runs a drilling run that ended (or was stopped) at its drilling.stop_at_s
+// on to `stop_at_s` (0: to the end of the drilling), as if that had been its
+// stop_at_s from the start: it resumes from checkpoint.ckpt (taken where the
+// run ended; by a build before that checkpoint, the last periodic one), so
+// its files are those of a run to the later stop, byte for byte. Rewrites
+// scenario.resolved.toml. Refuses (ScenarioError) a run that is not
+// drilling, has no stop_at_s, or a time not after its own.
+RunReport run_on_to(const RunOptions& options, double stop_at_s);
 
 // The last checkpoint of a run directory (checkpoint.ckpt, checked against
 // scenario.resolved.toml as resume_run checks it): the scenario, the

@@ -286,10 +286,11 @@ const std::vector<Key<OutputSettings>>& output_keys() {
        .meaning =
            "Interval of wall-clock time between checkpoints of the run "
            "(`RUN_DIR/checkpoint.ckpt`, replaced atomically); one is also written at a clean "
-           "stop (SIGINT, SIGTERM) and at a drilling run's last heat update before its feed ends "
-           "(none after it, unless the run dwells). `0`: only those. `cryodrill resume RUN_DIR` "
-           "continues from it; `cryodrill resume --depth-mm D RUN_DIR` drills a finished or "
-           "stopped run on to `D` (below)."},
+           "stop (SIGINT, SIGTERM), at a drilling run's last heat update before its feed ends "
+           "(none after it, unless the run dwells) and where a run ends at its "
+           "`drilling.stop_at_s`. `0`: only those. `cryodrill resume RUN_DIR` continues from "
+           "it; `cryodrill resume --depth-mm D RUN_DIR` drills a finished or stopped run on to "
+           "`D`, and `--stop-at-s T` runs one that ended at its stop time on to `T` (below)."},
       {.name = "progress_every_wall_s",
        .unit = "s (wall clock)",
        .field = &OutputSettings::progress_every_wall_s,
@@ -1988,8 +1989,9 @@ const std::vector<Key<ToolSettings>>& drilling_keys() {
        .unit = "s",
        .field = &ToolSettings::stop_at_s,
        .bounds = kNonNegative,
-       .meaning = "Stop the run at this run time (at the next heat update). `0`: at the end of "
-                  "the drilling."},
+       .meaning = "Stop the run at this run time (at the next heat update), with a checkpoint "
+                  "there (`cryodrill resume --stop-at-s T` runs it on to `T`). `0`: at the end "
+                  "of the drilling."},
       {.name = "domain_below_bit_m",
        .unit = "m",
        .field = +[](ToolSettings& tool) -> double& { return tool.drive.domain_below_tip_m; },
