@@ -22,12 +22,8 @@ void add_wall_contacts(const SimulationModel& model, SimulationState& state,
       const std::size_t slot = i * wall_count + w;
       const WallTouch t = touch(wall, p.position[i], p.radius[i]);
       if (t.overlap <= 0.0) {
-        // Apart: the slot empty. Most already are, and are only read (a
-        // contact's radius is sqrt(R* overlap) > 0, so 0 means empty).
-        if (contacts.contact_radius[slot] != 0.0) {
-          contacts.tangential[slot] = Vec3{};
-          contacts.contact_radius[slot] = 0.0;
-        }
+        contacts.tangential[slot] = Vec3{};
+        contacts.contact_radius[slot] = 0.0;
         continue;
       }
       const double arm = p.radius[i] - t.overlap;
