@@ -24,10 +24,14 @@
 # that gives its own sample the case's ETC (docs/etc.md: 0.554 / 0.01850); its
 # sample is prepared on the first such run (15 min). Options after RUN_ROOT go
 # to `cryodrill run` (e.g. --threads 1).
+# Each ends at 12.2 s (20 mm); `cryodrill resume --stop-at-s T RUN_ROOT/ref/NAME`
+# runs a finished one on to T. ref/s1_step04_sleep_on is a copy of
+# s1_step04_sleep run on to 30.5 s (50 mm) so, to set beside the S = 1.5
+# group's air_3wt (docs/speed.md, "Time scaling past 20 mm").
 set -euo pipefail
 
 if [[ $# -lt 2 ]]; then
-  sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 name=$1
