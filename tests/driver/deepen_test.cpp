@@ -51,20 +51,36 @@ fs::path deep_run(const std::string& test) {
   return base / "run";
 }
 
-// Every output of `run` is the deep run's, byte for byte, and its resolved
-// scenario is the deep one.
-void expect_the_deep_runs_files(const fs::path& run, const fs::path& deep) {
-  EXPECT_EQ(resolved_depth(run), "depth_mm = 1.5");
+// The message of the ScenarioError that `go` throws, or "no refusal".
+template <class Go>
+std::string refusal_of(Go&& go) {
+  try {
+    go();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "no refusal";
+}
+
+// Every output of `run` is `whole`'s, byte for byte, and its rewritten
+// checkpoint belongs to the new settings: a plain resume takes it.
+void expect_the_files_of(const fs::path& run, const fs::path& whole) {
   for (const char* file :
        {"particles_final.csv", "timeseries.csv", "drilling.csv", "tool_thermal.csv",
         "tool_elements.csv", "energy.csv", "soil.csv", "particles.pvd"})
-    EXPECT_EQ(test::read_text(run / file), test::read_text(deep / file)) << file;
+    EXPECT_EQ(test::read_text(run / file), test::read_text(whole / file)) << file;
   const auto drilling_summary = [](const fs::path& dir) {
     return nlohmann::json::parse(test::read_text(dir / "summary.json")).at("drilling");
   };
-  EXPECT_EQ(drilling_summary(run), drilling_summary(deep));
-  // The rewritten checkpoint belongs to the deep settings: a plain resume takes it.
+  EXPECT_EQ(drilling_summary(run), drilling_summary(whole));
   EXPECT_NO_THROW(read_run_checkpoint(run));
+}
+
+// Every output of `run` is the deep run's, and its resolved scenario is the
+// deep one.
+void expect_the_deep_runs_files(const fs::path& run, const fs::path& deep) {
+  EXPECT_EQ(resolved_depth(run), "depth_mm = 1.5");
+  expect_the_files_of(run, deep);
 }
 
 // Stopped before its feed reached 1.0 mm, then drilled to 1.5 mm.
@@ -99,13 +115,8 @@ TEST(Deepen, AFinishedRunDrilledDeeperGivesTheDeepRunsFiles) {
 TEST(Deepen, WhatCannotBeDrilledDeeperIsRefusedWithItsCause) {
   const fs::path base = test::scratch_dir("deepen_refused");
   omp_set_num_threads(2);
-  const auto refusal = [](const fs::path& run, double depth_mm) -> std::string {
-    try {
-      deepen_run(into(run), depth_mm);
-    } catch (const ScenarioError& e) {
-      return e.what();
-    }
-    return "no refusal";
+  const auto refusal = [](const fs::path& run, double depth_mm) {
+    return refusal_of([&] { deepen_run(into(run), depth_mm); });
   };
   const fs::path shallow = base / "shallow";
   RunOptions stopping = into(shallow);
@@ -145,23 +156,11 @@ TEST(RunOn, ARunEndedAtItsStopTimeRunOnGivesTheLaterStopsFiles) {
   ASSERT_FALSE(run_on_to(into(run), 0.07).stopped);
   const std::string resolved = test::read_text(run / "scenario.resolved.toml");
   EXPECT_NE(resolved.find("\nstop_at_s = 0.07\n"), std::string::npos);
-  for (const char* file :
-       {"particles_final.csv", "timeseries.csv", "drilling.csv", "tool_thermal.csv",
-        "tool_elements.csv", "energy.csv", "soil.csv", "particles.pvd"})
-    EXPECT_EQ(test::read_text(run / file), test::read_text(later / file)) << file;
-  const auto drilling_summary = [](const fs::path& dir) {
-    return nlohmann::json::parse(test::read_text(dir / "summary.json")).at("drilling");
-  };
-  EXPECT_EQ(drilling_summary(run), drilling_summary(later));
+  expect_the_files_of(run, later);
 
   // Running on needs a later time, and a run with a stop time.
-  const auto refusal = [](const fs::path& dir, double stop_at_s) -> std::string {
-    try {
-      run_on_to(into(dir), stop_at_s);
-    } catch (const ScenarioError& e) {
-      return e.what();
-    }
-    return "no refusal";
+  const auto refusal = [](const fs::path& dir, double stop_at_s) {
+    return refusal_of([&] { run_on_to(into(dir), stop_at_s); });
   };
   EXPECT_NE(refusal(run, 0.05).find("0.05 s is not after the run's stop_at_s = 0.07 s"),
             std::string::npos)
