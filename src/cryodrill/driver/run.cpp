@@ -986,39 +986,7 @@ RunReport resume_run(const RunOptions& options) {
 
 namespace {
 
-// Continues the run in `dir` as if its resolved scenario had had `setting`
-// (a --set KEY=VALUE) from the start: the checkpoint is re-labelled for the
-// new settings and the resolved scenario rewritten, then the run resumes.
-// `refuse` throws with the reason.
-RunReport continue_with_setting(const RunOptions& options, const std::string& setting,
-                                const std::function<void(const std::string&)>& refuse) {
-  const std::filesystem::path& dir = options.output_dir;
-  const std::filesystem::path resolved = dir / "scenario.resolved.toml";
-  const Scenario before = load_scenario_file(resolved);
-  // Loaded as any scenario with this --set is, so a value the sample or a
-  // torque history cannot take is refused with its key.
-  const Scenario after = load_scenario_file(resolved, {setting});
-
-  // The checkpoint belongs to the old settings, or already to the new ones
-  // when an earlier continuation stopped between its two writes below.
-  CheckpointHeader header;
-  SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
-  if (json::parse(header.driver_state).contains("fields"))
-    refuse("it carries further thermal fields (several cases), which this does not take");
-  const std::uint64_t after_hash = run_settings_hash(after);
-  if (header.settings_hash != after_hash) {
-    if (header.settings_hash != run_settings_hash(before))
-      throw CheckpointError(fmt::format("{}: written for other settings than {}",
-                                        (dir / "checkpoint.ckpt").string(), resolved.string()));
-    header.settings_hash = after_hash;
-    write_checkpoint(dir / "checkpoint.ckpt", header, snapshot);
-  }
-  write_file_atomically(resolved, resolved_toml(after));
-  std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
-  return RunSession({{after, dir}}, options, std::move(snapshot), header.driver_state).run();
-}
-
-// The resolved scenario of a run to continue, and a refusal naming it.
+// The resolved scenario of a run to continue, and a refusal naming its file.
 struct RunToContinue {
   std::filesystem::path resolved;
   Scenario scenario;
@@ -1037,6 +1005,35 @@ RunToContinue run_to_continue(const RunOptions& options, const char* what) {
   return run;
 }
 
+// Continues `run` as if its resolved scenario had had `setting` (a --set
+// KEY=VALUE) from the start: the checkpoint is re-labelled for the new
+// settings and the resolved scenario rewritten, then the run resumes.
+RunReport continue_with_setting(const RunOptions& options, const RunToContinue& run,
+                                const std::string& setting) {
+  const std::filesystem::path& dir = options.output_dir;
+  // Loaded as any scenario with this --set is, so a value the sample or a
+  // torque history cannot take is refused with its key.
+  const Scenario after = load_scenario_file(run.resolved, {setting});
+
+  // The checkpoint belongs to the old settings, or already to the new ones
+  // when an earlier continuation stopped between its two writes below.
+  CheckpointHeader header;
+  SimulationSnapshot snapshot = read_run_state(dir, 0, &header);
+  if (json::parse(header.driver_state).contains("fields"))
+    run.refuse("it carries further thermal fields (several cases), which this does not take");
+  const std::uint64_t after_hash = run_settings_hash(after);
+  if (header.settings_hash != after_hash) {
+    if (header.settings_hash != run_settings_hash(run.scenario))
+      throw CheckpointError(fmt::format("{}: written for other settings than {}",
+                                        (dir / "checkpoint.ckpt").string(), run.resolved.string()));
+    header.settings_hash = after_hash;
+    write_checkpoint(dir / "checkpoint.ckpt", header, snapshot);
+  }
+  write_file_atomically(run.resolved, resolved_toml(after));
+  std::filesystem::remove(dir / "summary.json");  // the run is not finished any more
+  return RunSession({{after, dir}}, options, std::move(snapshot), header.driver_state).run();
+}
+
 }  // namespace
 
 RunReport deepen_run(const RunOptions& options, double depth_mm) {
@@ -1052,7 +1049,7 @@ RunReport deepen_run(const RunOptions& options, double depth_mm) {
   if (!(depth_mm >= 1e3 * drive.final_depth_m))
     run.refuse(fmt::format("{} mm is not below the run's depth_mm = {} mm", depth_mm,
                            1e3 * drive.final_depth_m));
-  return continue_with_setting(options, fmt::format("drilling.depth_mm={}", depth_mm), run.refuse);
+  return continue_with_setting(options, run, fmt::format("drilling.depth_mm={}", depth_mm));
 }
 
 RunReport run_on_to(const RunOptions& options, double stop_at_s) {
@@ -1062,8 +1059,7 @@ RunReport run_on_to(const RunOptions& options, double stop_at_s) {
     run.refuse("the run has no drilling.stop_at_s: it runs to the end of the drilling");
   if (stop_at_s != 0.0 && !(stop_at_s > stop))
     run.refuse(fmt::format("{} s is not after the run's stop_at_s = {} s", stop_at_s, stop));
-  return continue_with_setting(options, fmt::format("drilling.stop_at_s={}", stop_at_s),
-                               run.refuse);
+  return continue_with_setting(options, run, fmt::format("drilling.stop_at_s={}", stop_at_s));
 }
 
 }  // namespace cryodrill
