@@ -67,9 +67,9 @@ TEST(PaperScenarios, LoadWithThePapersValues) {
     else
       EXPECT_EQ(d.rod.convection_w_m2k, 25.0);
     EXPECT_EQ(d.measurement_elements, (std::vector<std::size_t>{1, 5, 13, 20}));
-    // The accelerations docs/speed.md chose on the full case (S = 1.5: S = 3
-    // biased the bit there).
-    EXPECT_EQ(s.simulation.time_scale, 1.5);
+    // The accelerations docs/speed.md chose on the full case: no time scaling
+    // (S = 1.5 biased the bit past 27 mm, S = 3 sooner), a step of 0.4, sleeping.
+    EXPECT_EQ(s.simulation.time_scale, 1.0);
     EXPECT_EQ(s.simulation.rayleigh_fraction, 0.4);
     EXPECT_EQ(s.simulation.thermal_fraction, 0.1);
     EXPECT_TRUE(s.simulation.sleep.enabled);
