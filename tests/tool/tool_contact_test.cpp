@@ -248,6 +248,51 @@ TEST(ToolContact, KeptCandidatesFollowASphereAcrossATurningTool) {
                                   on_wall.particles().position[0].z, 1e-12));
 }
 
+TEST(ToolContact, TurningHalfAnnulusMeetsAFloatingSphereWhenItsEdgeReachesIt) {
+  // Half an annulus (tool-frame angles 0 to pi) turns at 200 rad/s under a
+  // sphere floating without gravity, its centre 0.95 radii above the plane:
+  // the sphere's section in the plane is a disc of radius rho = 0.31 radii.
+  // It starts over the missing half (at -pi/2 in the tool frame), with no
+  // triangle near: the contact stage keeps no candidate for it and measures
+  // an unbounded clearance, which holds only while the centre stays near
+  // where the candidates were found (sim/step_scratch.hpp, ToolCandidates).
+  // The edge at angle pi reaches the disc when the sphere's tool-frame angle
+  // is pi + asin(rho / lever), at t = (pi / 2 - asin(rho / lever)) / omega
+  // (2,600 steps). The first force must come at that step, within one step
+  // (the crossing falls between two steps); a clearance kept too long, or
+  // too large, would let the edge pass into the sphere unfelt.
+  const double lever = 5.0e-3, omega = 200.0, plane_height = 0.004;
+  MaterialTable materials = test::soil_and_steel({0.0, 0.5, 0.0});
+  ParticleStore p;
+  const double height = 0.95 * kRadius;
+  p.add(materials, 0, kRadius, {0.0, -lever, plane_height + height}, 100.0);
+  SimulationConfig config;
+  config.gravity_m_s2 = {};
+  Simulation sim(materials, std::move(p), {}, config);
+  TriangleMesh half_annulus = flat_annulus(3.0e-3, 7.0e-3, 128);
+  half_annulus.triangles.resize(128);  // segments 0 to 63: angles 0 to pi
+  ToolPose pose;
+  pose.tip_height_m = plane_height;
+  pose.angular_velocity_rad_s = omega;
+  ToolBody tool(std::move(half_annulus), 1);
+  tool.pose = pose;
+  sim.set_tool(std::move(tool));
+
+  const double rho = std::sqrt(kRadius * kRadius - height * height);
+  const double contact_time = (0.5 * std::numbers::pi - std::asin(rho / lever)) / omega;
+  const double expected_step = contact_time / sim.time_step();
+  ASSERT_GT(expected_step, 1000.0);
+  int first_touch = -1;
+  for (int s = 1; first_touch < 0 && s < 2 * static_cast<int>(expected_step); ++s) {
+    pose.angle_rad = omega * (sim.time() + sim.time_step());
+    sim.set_tool_pose(pose);
+    sim.step();
+    if (norm2(sim.particles().force[0]) > 0.0)
+      first_touch = s;
+  }
+  EXPECT_NEAR(first_touch, expected_step, 1.0);
+}
+
 TEST(ToolContact, ToolRaisedInSmallStepsMeetsAFloatingSphereAsAWallDoes) {
   // A sphere floats without gravity 1 mm above a flat tool, which rises at
   // 0.05 m/s, and beside it a plane wall rising the same way. The sphere

@@ -35,6 +35,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -162,20 +163,25 @@ inline constexpr double kCoincidenceFraction = 1e-9;
 // nothing). `candidates` must hold every triangle whose box overlaps the
 // sphere's (what MeshGrid returns). The result is ordered faces, edges,
 // vertices, then by triangle index, whatever the order of `candidates`.
-// `coincidence_m` < 0 means kCoincidenceFraction x radius.
-inline void sphere_mesh_contacts(const Vec3& center, double radius, const TriangleMesh& mesh,
-                                 std::span<const std::uint32_t> candidates,
-                                 std::vector<MeshContact>& contacts, double coincidence_m = -1.0) {
+// `coincidence_m` < 0 means kCoincidenceFraction x radius. Returns the
+// distance from the centre to the nearest of `candidates` (m; infinity for
+// none).
+inline double sphere_mesh_contacts(const Vec3& center, double radius, const TriangleMesh& mesh,
+                                   std::span<const std::uint32_t> candidates,
+                                   std::vector<MeshContact>& contacts,
+                                   double coincidence_m = -1.0) {
   contacts.clear();
   const double tolerance = coincidence_m >= 0.0 ? coincidence_m : kCoincidenceFraction * radius;
   const double tolerance2 = tolerance * tolerance;
 
   // Every triangle the sphere touches, with its closest point.
+  double nearest2 = std::numeric_limits<double>::infinity();
   for (std::uint32_t t : candidates) {
     const auto [a, b, c] = corners(mesh, t);
     const ClosestPoint closest = closest_point_on_triangle(center, a, b, c);
     const Vec3 offset = center - closest.point;
     const double distance2 = norm2(offset);
+    nearest2 = std::min(nearest2, distance2);
     if (distance2 >= radius * radius)
       continue;
     const double distance = std::sqrt(distance2);
@@ -190,8 +196,9 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
     }
     contacts.push_back({closest.point, normal, radius - distance, t, closest.feature});
   }
+  const double nearest = std::sqrt(nearest2);
   if (contacts.size() < 2)
-    return;
+    return nearest;
 
   const auto rank = [](TriangleFeature f) { return is_face(f) ? 0 : is_edge(f) ? 1 : 2; };
 
@@ -239,6 +246,7 @@ inline void sphere_mesh_contacts(const Vec3& center, double radius, const Triang
       contacts[kept++] = contacts[i];
   }
   contacts.resize(kept);
+  return nearest;
 }
 
 // Convenience form returning a new vector.

@@ -75,11 +75,15 @@ void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, con
   // Contacts with the mesh in the tool frame, matched to the particle's slots
   // (tool/tool_contact_slots.hpp); slots no contact takes are reset. The
   // candidate triangles are those kept for the particle while its centre
-  // stays near where they were found, else found afresh (and kept).
+  // stays near where they were found, else found afresh (and kept). Within
+  // its clearance of the kept ones (sim/step_scratch.hpp) the particle has
+  // no contact, and its slots are empty since it was measured.
   const double margin = ToolCandidates::kMargin * model.skin_m;
   const double reuse = ToolCandidates::kReuse * margin;
   std::span<const std::uint32_t> candidates;
   if (kept.count != ToolCandidates::kNone && norm2(center - kept.center) <= reuse * reuse) {
+    if (norm2(center - kept.clear_center) < kept.clearance_m * kept.clearance_m)
+      return;
     candidates = {kept.triangles.data(), kept.count};
   } else {
     tool.grid().query_sphere(center, radius + margin, buffers.candidates);
@@ -91,7 +95,10 @@ void add_particle_tool_contacts(std::size_t i, const SimulationModel& model, con
       kept.count = static_cast<std::uint8_t>(buffers.candidates.size());
     }
   }
-  sphere_mesh_contacts(center, radius, tool.mesh(), candidates, buffers.contacts);
+  const double nearest =
+      sphere_mesh_contacts(center, radius, tool.mesh(), candidates, buffers.contacts);
+  kept.clear_center = center;
+  kept.clearance_m = std::max(nearest - (1.0 + ToolCandidates::kClearanceRoundOff) * radius, 0.0);
   const std::size_t base = i * kToolSlots;
   buffers.matches.resize(buffers.contacts.size());
   match_tool_slots(std::span<const Vec3, kToolSlots>(slots.normal.data() + base, kToolSlots),

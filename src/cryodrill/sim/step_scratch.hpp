@@ -107,14 +107,24 @@ struct ToolWatch {
 // that margin of it. The triangles the sphere can touch are then among them,
 // in the same ascending order, so the contacts are the same bits as with a
 // query every step. count kNone: none kept (too many to keep, or forgotten).
+//
+// With them, the particle's clearance: where its centre was (`clear_center`,
+// tool frame) when it last touched none of them, and how far it may move from
+// there before it can touch one (`clearance_m`: the nearest one's distance
+// less the radius and kClearanceRoundOff of it; 0 when unknown or touching).
+// Within it the sphere touches none of the kept triangles, nor, within
+// kReuse, any other: it has no contact, and its slots are still empty.
 struct ToolCandidates {
-  static constexpr std::size_t kCapacity = 24;
+  static constexpr std::size_t kCapacity = 64;
   static constexpr std::uint8_t kNone = 255;
-  static constexpr double kMargin = 0.5;  // of the skin
-  static constexpr double kReuse = 0.9;   // of the margin: round-off room
-  Vec3 center;                            // m, tool frame
+  static constexpr double kMargin = 0.5;              // of the skin
+  static constexpr double kReuse = 0.9;               // of the margin: round-off room
+  static constexpr double kClearanceRoundOff = 1e-9;  // of the radius
+  Vec3 center;                                        // m, tool frame
   std::uint8_t count = kNone;
   std::array<std::uint32_t, kCapacity> triangles;
+  Vec3 clear_center;         // m, tool frame
+  double clearance_m = 0.0;  // m
 };
 
 // The particles that can reach the tool's bounding cylinder before the list
